@@ -1,0 +1,227 @@
+//! Gait-cycle averages (spec section 8): cycles run from one crossing of
+//! phi = 2 pi n to the next, located inside the integrator step by the dense
+//! output. The tail tip is sampled at fixed phase intervals for the Strouhal number.
+use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
+
+use super::dynamics::{State, state};
+use super::integrator::DenseStep;
+use super::kinematics::{Vec2, dot, perp, sub};
+
+/// Tail samples per cycle, at phi = 2 pi (n + j / M).
+pub const SAMPLES_PER_CYCLE: i64 = 32;
+
+/// The averages of one completed cycle.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CycleMetrics {
+    /// s.
+    pub start_time: f64,
+    pub duration: f64,
+    /// v_bar = |r0(end) - r0(start)| / duration, m/s.
+    pub mean_speed: f64,
+    /// P_bar = (E_f(end) - E_f(start)) / duration, W.
+    pub mean_power: f64,
+    /// (E_act(end) - E_act(start)) / duration, W.
+    pub mean_actuation_power: f64,
+    /// eta_f = F_r(v_bar) v_bar / P_bar.
+    pub efficiency: f64,
+    /// St = f A_pp / v_bar with f = 1 / duration.
+    pub strouhal: f64,
+    /// A_pp: peak-to-peak tail excursion normal to the mean direction of travel, m.
+    pub tail_amplitude: f64,
+    /// Unit mean direction of travel over the cycle.
+    pub direction: Vec2,
+}
+
+/// Where a cycle started.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct CycleStart {
+    time: f64,
+    head: Vec2,
+    energy_fluid: f64,
+    energy_actuation: f64,
+}
+
+/// A crossing of a sampling level of the phase inside a step.
+pub struct Crossing {
+    pub time: f64,
+    pub state: State,
+    /// Whether it is a cycle boundary phi = 2 pi n.
+    pub boundary: bool,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CycleTracker {
+    start: Option<CycleStart>,
+    tail_samples: Vec<Vec2>,
+    completed: u64,
+    last: Option<CycleMetrics>,
+}
+
+const LEVEL: f64 = TAU / SAMPLES_PER_CYCLE as f64;
+
+impl CycleTracker {
+    /// A tracker whose first cycle starts at the initial state if phi is on a boundary there.
+    pub fn new(t: f64, y: &State, tail: Vec2) -> Self {
+        let mut tracker =
+            CycleTracker { start: None, tail_samples: Vec::with_capacity(4 * SAMPLES_PER_CYCLE as usize), completed: 0, last: None };
+        if (y[state::PHASE] / TAU).fract() == 0.0 {
+            tracker.begin(t, y, tail);
+        }
+        tracker
+    }
+
+    pub fn completed(&self) -> u64 {
+        self.completed
+    }
+
+    pub fn last(&self) -> Option<&CycleMetrics> {
+        self.last.as_ref()
+    }
+
+    fn begin(&mut self, t: f64, y: &State, tail: Vec2) {
+        self.start = Some(CycleStart {
+            time: t,
+            head: [y[state::POSE], y[state::POSE + 1]],
+            energy_fluid: y[state::ENERGY_FLUID],
+            energy_actuation: y[state::ENERGY_ACTUATION],
+        });
+        self.tail_samples.clear();
+        self.tail_samples.push(tail);
+    }
+
+    /// The sampling levels the phase crosses in this step, in time order.
+    pub fn crossings(step: &DenseStep, phase0: f64) -> Vec<Crossing> {
+        let phase1 = step.y1[state::PHASE];
+        let levels: Vec<i64> = if phase1 > phase0 {
+            (((phase0 / LEVEL).floor() as i64 + 1)..=((phase1 / LEVEL).floor() as i64)).collect()
+        } else if phase1 < phase0 {
+            (((phase1 / LEVEL).ceil() as i64)..=((phase0 / LEVEL).ceil() as i64 - 1)).rev().collect()
+        } else {
+            Vec::new()
+        };
+        levels
+            .into_iter()
+            .map(|l| {
+                let time = locate(step, phase0, l as f64 * LEVEL);
+                Crossing { time, state: step.state_at(time), boundary: l.rem_euclid(SAMPLES_PER_CYCLE) == 0 }
+            })
+            .collect()
+    }
+
+    /// Records a crossing with the tail tip position there; closes a cycle on a boundary.
+    /// `towed_drag` is F_r(v) of spec section 8.
+    pub fn record(&mut self, c: &Crossing, tail: Vec2, towed_drag: impl Fn(f64) -> f64) {
+        if !c.boundary {
+            if self.start.is_some() {
+                self.tail_samples.push(tail);
+            }
+            return;
+        }
+        if let Some(start) = self.start {
+            self.tail_samples.push(tail);
+            let metrics = self.close(start, c, towed_drag);
+            if let Some(m) = metrics {
+                self.completed += 1;
+                self.last = Some(m);
+            }
+        }
+        self.begin(c.time, &c.state, tail);
+    }
+
+    fn close(&self, start: CycleStart, end: &Crossing, towed_drag: impl Fn(f64) -> f64) -> Option<CycleMetrics> {
+        let duration = end.time - start.time;
+        if duration <= 0.0 {
+            return None;
+        }
+        let head = [end.state[state::POSE], end.state[state::POSE + 1]];
+        let travel = sub(head, start.head);
+        let distance = dot(travel, travel).sqrt();
+        let mean_speed = distance / duration;
+        let mean_power = (end.state[state::ENERGY_FLUID] - start.energy_fluid) / duration;
+        let mean_actuation_power = (end.state[state::ENERGY_ACTUATION] - start.energy_actuation) / duration;
+        let efficiency = if mean_power > 0.0 { towed_drag(mean_speed) * mean_speed / mean_power } else { 0.0 };
+        let direction = if distance > 0.0 { [travel[0] / distance, travel[1] / distance] } else { [0.0, 0.0] };
+        let tail_amplitude = peak_to_peak(&self.tail_samples, perp(direction));
+        let strouhal = if mean_speed > 0.0 { tail_amplitude / (duration * mean_speed) } else { 0.0 };
+        Some(CycleMetrics {
+            start_time: start.time,
+            duration,
+            mean_speed,
+            mean_power,
+            mean_actuation_power,
+            efficiency,
+            strouhal,
+            tail_amplitude,
+            direction,
+        })
+    }
+}
+
+/// The time in the step where phi reaches `level`, by the Illinois variant of regula falsi.
+fn locate(step: &DenseStep, phase0: f64, level: f64) -> f64 {
+    let (mut a, mut b) = (step.t0, step.t1);
+    let (mut fa, mut fb) = (phase0 - level, step.y1[state::PHASE] - level);
+    if fb == 0.0 {
+        return b;
+    }
+    let mut side = 0;
+    for _ in 0..60 {
+        let t = if fb != fa { b - fb * (b - a) / (fb - fa) } else { 0.5 * (a + b) };
+        let t = if t > a.min(b) && t < a.max(b) { t } else { 0.5 * (a + b) };
+        let ft = step.component_at(state::PHASE, t) - level;
+        if ft == 0.0 || (b - a).abs() <= 1e-15 * b.abs().max(1.0) {
+            return t;
+        }
+        if (ft > 0.0) == (fb > 0.0) {
+            b = t;
+            fb = ft;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        } else {
+            a = t;
+            fa = ft;
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// Peak-to-peak extent of the samples along `normal`, each extreme refined by a
+/// parabola through it and its neighbours (samples are evenly spaced in phase).
+fn peak_to_peak(samples: &[Vec2], normal: Vec2) -> f64 {
+    let s: Vec<f64> = samples.iter().map(|&p| dot(p, normal)).collect();
+    if s.len() < 2 {
+        return 0.0;
+    }
+    let refine = |i: usize| -> f64 {
+        if i == 0 || i + 1 >= s.len() {
+            return s[i];
+        }
+        let (a, b, c) = (s[i - 1], s[i], s[i + 1]);
+        let curv = a - 2.0 * b + c;
+        if curv == 0.0 { b } else { b - (c - a) * (c - a) / (8.0 * curv) }
+    };
+    let argmax = (0..s.len()).fold(0, |m, i| if s[i] > s[m] { i } else { m });
+    let argmin = (0..s.len()).fold(0, |m, i| if s[i] < s[m] { i } else { m });
+    refine(argmax) - refine(argmin)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parabolic_refinement_recovers_a_sampled_cosine_peak() {
+        let n = 33;
+        let samples: Vec<Vec2> =
+            (0..n).map(|j| [0.0, (TAU * j as f64 / 32.0 + 0.37).cos()]).collect();
+        let app = peak_to_peak(&samples, [0.0, 1.0]);
+        assert!((app - 2.0).abs() < 2e-3, "{app}");
+    }
+}

@@ -1,0 +1,130 @@
+//! Body geometry and sectional properties (spec section 2), sampled once per
+//! swimmer at the cell midpoints of a uniform grid of N cells.
+use super::params::{BodyParams, FluidParams, HydroParams};
+
+/// Half-width a(X) and half-height b(X) of the elliptic section at abscissa X (m).
+pub fn half_axes(body: &BodyParams, x: f64) -> (f64, f64) {
+    let lh = body.head_length;
+    if x < lh {
+        let r = 1.0 - x / lh;
+        let s = (1.0 - r * r).max(0.0).sqrt();
+        (body.head_half_width * s, body.head_half_height * s)
+    } else {
+        let u = (x - lh) / (body.length - lh);
+        (
+            body.head_half_width + (body.tail_half_width - body.head_half_width) * u,
+            body.head_half_height + (body.tail_half_height - body.head_half_height) * u,
+        )
+    }
+}
+
+/// Ramanujan's approximation of the perimeter of an ellipse of semi-axes a, b.
+pub fn ellipse_perimeter(a: f64, b: f64) -> f64 {
+    std::f64::consts::PI * (3.0 * (a + b) - ((3.0 * a + b) * (a + 3.0 * b)).sqrt())
+}
+
+/// The discretised body: grid and lineic properties at cell midpoints (SI units).
+#[derive(Clone, Debug)]
+pub struct Geometry {
+    /// N.
+    pub cells: usize,
+    /// L, m.
+    pub length: f64,
+    /// Cell length h = L / N, m.
+    pub h: f64,
+    /// Midpoint abscissae X_i = (i + 1/2) h, m.
+    pub x_mid: Vec<f64>,
+    /// mu: lineic body mass, kg/m.
+    pub mu: Vec<f64>,
+    /// j: lineic rotary inertia about e3, kg m.
+    pub j: Vec<f64>,
+    /// m_a2: lineic added mass along t2, kg/m.
+    pub ma2: Vec<f64>,
+    /// H: section height, m.
+    pub height: Vec<f64>,
+    /// P: section perimeter, m.
+    pub perimeter: Vec<f64>,
+    /// m_a2(L): added mass of the tail section, kg/m.
+    pub ma2_tail: f64,
+    /// M_a1: axial added mass of the head, kg.
+    pub ma1_head: f64,
+    /// S: frontal area of the head, m^2.
+    pub nose_area: f64,
+    /// Total body mass, kg.
+    pub mass: f64,
+    /// sqrt(X) at the nodes X = i h, for the exact laminar friction integral.
+    pub sqrt_node: Vec<f64>,
+    /// X^(4/5) at the nodes, for the exact turbulent friction integral.
+    pub pow45_node: Vec<f64>,
+}
+
+impl Geometry {
+    pub fn new(body: &BodyParams, fluid: &FluidParams, hydro: &HydroParams, cells: usize) -> Self {
+        let length = body.length;
+        let h = length / cells as f64;
+        let x_mid: Vec<f64> = (0..cells).map(|i| (i as f64 + 0.5) * h).collect();
+        let axes: Vec<(f64, f64)> = x_mid.iter().map(|&x| half_axes(body, x)).collect();
+        let pi = std::f64::consts::PI;
+        let mu: Vec<f64> = axes.iter().map(|&(a, b)| body.density * pi * a * b).collect();
+        let j = axes.iter().map(|&(a, b)| body.density * pi * a * a * a * b / 4.0).collect();
+        let ma2 = axes.iter().map(|&(_, b)| fluid.density * pi * b * b).collect();
+        let height = axes.iter().map(|&(_, b)| 2.0 * b).collect();
+        let perimeter = axes.iter().map(|&(a, b)| ellipse_perimeter(a, b)).collect();
+        let (_, b_tail) = half_axes(body, length);
+        let nodes = (0..=cells).map(|i| i as f64 * h);
+        Geometry {
+            cells,
+            length,
+            h,
+            mass: mu.iter().sum::<f64>() * h,
+            mu,
+            j,
+            ma2,
+            height,
+            perimeter,
+            ma2_tail: fluid.density * pi * b_tail * b_tail,
+            ma1_head: fluid.density
+                * hydro.k_axial
+                * (2.0 * pi / 3.0)
+                * body.head_length
+                * body.head_half_width
+                * body.head_half_height,
+            nose_area: pi * body.head_half_width * body.head_half_height,
+            sqrt_node: nodes.clone().map(f64::sqrt).collect(),
+            pow45_node: nodes.map(|x| x.powf(0.8)).collect(),
+            x_mid,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sections_follow_the_spec_shape() {
+        let b = BodyParams::default();
+        assert_eq!(half_axes(&b, 0.0), (0.0, 0.0));
+        let (a, bb) = half_axes(&b, 0.1);
+        assert!((a - 0.04).abs() < 1e-15 && (bb - 0.06).abs() < 1e-15);
+        let (a, bb) = half_axes(&b, 1.0);
+        assert!((a - 0.01).abs() < 1e-15 && (bb - 0.04).abs() < 1e-15);
+        // A circle's perimeter is exact under Ramanujan's formula.
+        assert!((ellipse_perimeter(1.0, 1.0) - 2.0 * std::f64::consts::PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn mass_converges_to_the_analytic_volume() {
+        // Head: half ellipsoid (2/3) pi l a b; body: integral of pi a b over a linear taper.
+        let b = BodyParams::default();
+        let (lh, ah, bh, at, bt) = (0.1, 0.04, 0.06, 0.01, 0.04);
+        let lb = 0.9;
+        let head = 2.0 / 3.0 * std::f64::consts::PI * lh * ah * bh;
+        let taper = std::f64::consts::PI
+            * lb
+            * (ah * bh + (ah * (bt - bh) + bh * (at - ah)) / 2.0 + (at - ah) * (bt - bh) / 3.0);
+        let exact = 1000.0 * (head + taper);
+        let g = Geometry::new(&b, &FluidParams::default(), &HydroParams::default(), 4000);
+        assert!((g.mass - exact).abs() / exact < 1e-4, "{} vs {}", g.mass, exact);
+    }
+}

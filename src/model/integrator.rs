@@ -1,0 +1,255 @@
+//! Adaptive Dormand-Prince 5(4) integration with dense output (spec section 9).
+//!
+//! Steps end exactly on the requested time; failure (step-size underflow,
+//! non-finite state, runaway step count) is an error value with the state left
+//! at the last accepted step. No randomness and no dependence on anything but
+//! the inputs: the same calls give bit-identical results.
+use serde::{Deserialize, Serialize};
+
+use super::ModelError;
+use super::dynamics::{State, state};
+
+const LEN: usize = state::LEN;
+
+// Dormand & Prince (1980) coefficients; dense output of Hairer's DOPRI5.
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// Something whose state evolves by dy/dt = f(t, y).
+pub trait OdeSystem {
+    fn derivative(&mut self, t: f64, y: &State, dy: &mut State);
+}
+
+/// One accepted step with its continuous extension (4th order).
+pub struct DenseStep {
+    pub t0: f64,
+    pub t1: f64,
+    pub y1: State,
+    coeffs: [State; 5],
+}
+
+impl DenseStep {
+    /// The interpolated state at t in [t0, t1].
+    pub fn state_at(&self, t: f64) -> State {
+        let h = self.t1 - self.t0;
+        let th = if h > 0.0 { ((t - self.t0) / h).clamp(0.0, 1.0) } else { 1.0 };
+        let th1 = 1.0 - th;
+        let [r1, r2, r3, r4, r5] = &self.coeffs;
+        std::array::from_fn(|i| r1[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i]))))
+    }
+
+    /// One component at t, without building the whole state.
+    pub fn component_at(&self, i: usize, t: f64) -> f64 {
+        let h = self.t1 - self.t0;
+        let th = if h > 0.0 { ((t - self.t0) / h).clamp(0.0, 1.0) } else { 1.0 };
+        let th1 = 1.0 - th;
+        let [r1, r2, r3, r4, r5] = &self.coeffs;
+        r1[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i])))
+    }
+}
+
+/// Tolerances, the step size carried from one call to the next, and counters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Dopri5 {
+    pub rel_tol: f64,
+    pub abs_tol: f64,
+    /// s.
+    pub max_step: f64,
+    /// The step the controller proposes next, s.
+    pub next_step: f64,
+    pub accepted_steps: u64,
+    pub rejected_steps: u64,
+    pub evaluations: u64,
+}
+
+/// Steps are refused below this fraction of the time scale.
+const MIN_STEP_FRACTION: f64 = 1e-12;
+const SAFETY: f64 = 0.9;
+const MAX_GROWTH: f64 = 5.0;
+const MIN_SHRINK: f64 = 0.2;
+
+impl Dopri5 {
+    pub fn new(rel_tol: f64, abs_tol: f64, max_step: f64) -> Self {
+        Dopri5 {
+            rel_tol,
+            abs_tol,
+            max_step,
+            next_step: (1e-3f64).min(max_step),
+            accepted_steps: 0,
+            rejected_steps: 0,
+            evaluations: 0,
+        }
+    }
+
+    /// Scaled RMS norm of the local error estimate; infinite when anything is not finite.
+    fn error_norm(&self, y0: &State, y1: &State, err: &State) -> f64 {
+        let mut sum = 0.0;
+        for i in 0..LEN {
+            let sc = self.abs_tol + self.rel_tol * y0[i].abs().max(y1[i].abs());
+            let e = err[i] / sc;
+            sum += e * e;
+        }
+        let norm = (sum / LEN as f64).sqrt();
+        if norm.is_finite() && y1.iter().all(|v| v.is_finite()) { norm } else { f64::INFINITY }
+    }
+
+    /// Integrates from *t to t_end, calling `on_step` after every accepted step.
+    /// On error, *t and *y hold the last accepted step.
+    pub fn advance<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: &mut f64,
+        y: &mut State,
+        t_end: f64,
+        mut on_step: impl FnMut(&mut S, &DenseStep),
+    ) -> Result<(), ModelError> {
+        if t_end < *t {
+            return Err(ModelError::TimeGoesBackwards { time: *t, target: t_end });
+        }
+        let span = t_end - *t;
+        if span == 0.0 {
+            return Ok(());
+        }
+        let step_limit = 100_000 + (10.0 * span / self.max_step).min(1e8) as usize;
+        let mut k1 = [0.0; LEN];
+        sys.derivative(*t, y, &mut k1);
+        self.evaluations += 1;
+        let mut steps = 0usize;
+        let mut h = self.next_step.min(self.max_step);
+        let mut rejected_last = false;
+        while *t < t_end {
+            steps += 1;
+            if steps > step_limit {
+                return Err(ModelError::TooManySteps { time: *t, steps: step_limit });
+            }
+            let remaining = t_end - *t;
+            let last = h >= remaining * (1.0 - 1e-12) || *t + h >= t_end;
+            let h_try = if last { remaining } else { h };
+            let min_step = MIN_STEP_FRACTION * t.abs().max(span).max(1.0);
+            if h_try < min_step && !last {
+                return Err(ModelError::StepSizeUnderflow { time: *t, step: h_try });
+            }
+            let trial = self.trial(sys, *t, y, &k1, h_try);
+            let norm = self.error_norm(y, &trial.y1, &trial.error);
+            if norm <= 1.0 {
+                let t1 = if last { t_end } else { *t + h_try };
+                let dense = DenseStep::new(*t, t1, y, &trial, h_try);
+                *t = t1;
+                *y = trial.y1;
+                k1 = trial.k[6];
+                self.accepted_steps += 1;
+                on_step(sys, &dense);
+                let factor = (SAFETY * norm.powf(-0.2)).clamp(MIN_SHRINK, MAX_GROWTH);
+                let factor = if rejected_last { factor.min(1.0) } else { factor };
+                let proposed = (h_try * factor).min(self.max_step);
+                // A step cut short to land on t_end says nothing about the step size: keep h.
+                h = if last && h_try < h { h.max(proposed) } else { proposed };
+                rejected_last = false;
+            } else {
+                self.rejected_steps += 1;
+                let factor =
+                    if norm.is_finite() { (SAFETY * norm.powf(-0.2)).clamp(MIN_SHRINK, 1.0) } else { MIN_SHRINK };
+                h = h_try * factor;
+                rejected_last = true;
+                if h < min_step {
+                    return Err(if norm.is_finite() {
+                        ModelError::StepSizeUnderflow { time: *t, step: h }
+                    } else {
+                        ModelError::NonFiniteState { time: *t }
+                    });
+                }
+            }
+        }
+        self.next_step = h.min(self.max_step);
+        Ok(())
+    }
+
+    /// One Dormand-Prince step: the 5th-order solution, all seven stages (FSAL) and the error.
+    fn trial<S: OdeSystem>(&mut self, sys: &mut S, t: f64, y: &State, k1: &State, h: f64) -> Trial {
+        let mut k = [[0.0; LEN]; 7];
+        k[0] = *k1;
+        let rows: [(f64, &[f64]); 6] = [
+            (C2, &[A21]),
+            (C3, &[A31, A32]),
+            (C4, &[A41, A42, A43]),
+            (C5, &[A51, A52, A53, A54]),
+            (1.0, &[A61, A62, A63, A64, A65]),
+            (1.0, &[A71, 0.0, A73, A74, A75, A76]),
+        ];
+        let mut y1 = *y;
+        for (s, (c, a)) in rows.iter().enumerate() {
+            let ys: State = std::array::from_fn(|i| {
+                y[i] + h * a.iter().zip(&k).map(|(aj, kj)| aj * kj[i]).sum::<f64>()
+            });
+            let mut dy = [0.0; LEN];
+            sys.derivative(t + c * h, &ys, &mut dy);
+            k[s + 1] = dy;
+            y1 = ys;
+        }
+        self.evaluations += 6;
+        let error = std::array::from_fn(|i| {
+            h * (E1 * k[0][i] + E3 * k[2][i] + E4 * k[3][i] + E5 * k[4][i] + E6 * k[5][i] + E7 * k[6][i])
+        });
+        Trial { y1, k, error }
+    }
+}
+
+/// The result of one attempted step.
+struct Trial {
+    y1: State,
+    k: [State; 7],
+    error: State,
+}
+
+impl DenseStep {
+    fn new(t0: f64, t1: f64, y0: &State, trial: &Trial, h: f64) -> Self {
+        let k = &trial.k;
+        let y1 = trial.y1;
+        let mut coeffs = [[0.0; LEN]; 5];
+        for i in 0..LEN {
+            let diff = y1[i] - y0[i];
+            let bspl = h * k[0][i] - diff;
+            coeffs[0][i] = y0[i];
+            coeffs[1][i] = diff;
+            coeffs[2][i] = bspl;
+            coeffs[3][i] = diff - h * k[6][i] - bspl;
+            coeffs[4][i] =
+                h * (D1 * k[0][i] + D3 * k[2][i] + D4 * k[3][i] + D5 * k[4][i] + D6 * k[5][i] + D7 * k[6][i]);
+        }
+        DenseStep { t0, t1, y1, coeffs }
+    }
+}

@@ -1,0 +1,149 @@
+//! Second-order time jets (spec section 3): a value with its exact first and
+//! second time derivatives, so that kappa, dkappa/dt and d2kappa/dt2 come from
+//! one expression of each law, never from finite differences.
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// `v(t)`, `dv/dt`, `d2v/dt2`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Jet {
+    pub v: f64,
+    pub d: f64,
+    pub dd: f64,
+}
+
+impl Jet {
+    pub const ZERO: Jet = Jet { v: 0.0, d: 0.0, dd: 0.0 };
+
+    pub const fn new(v: f64, d: f64, dd: f64) -> Self {
+        Jet { v, d, dd }
+    }
+
+    /// A quantity that does not change in time.
+    pub const fn constant(v: f64) -> Self {
+        Jet { v, d: 0.0, dd: 0.0 }
+    }
+
+    /// (sin u, cos u) by the chain rule: (sin u)' = cos u u', (sin u)'' = cos u u'' - sin u u'^2.
+    #[inline]
+    pub fn sin_cos(self) -> (Jet, Jet) {
+        let (s, c) = self.v.sin_cos();
+        let d2 = self.d * self.d;
+        let sin = Jet::new(s, c * self.d, c * self.dd - s * d2);
+        let cos = Jet::new(c, -s * self.d, -s * self.dd - c * d2);
+        (sin, cos)
+    }
+
+    #[inline]
+    pub fn exp(self) -> Jet {
+        let e = self.v.exp();
+        Jet::new(e, e * self.d, e * (self.dd + self.d * self.d))
+    }
+
+    #[inline]
+    pub fn recip(self) -> Jet {
+        let r = 1.0 / self.v;
+        let r2 = r * r;
+        Jet::new(r, -self.d * r2, (2.0 * self.d * self.d * r - self.dd) * r2)
+    }
+
+    #[inline]
+    pub fn scale(self, k: f64) -> Jet {
+        Jet::new(self.v * k, self.d * k, self.dd * k)
+    }
+
+    pub fn is_finite(self) -> bool {
+        self.v.is_finite() && self.d.is_finite() && self.dd.is_finite()
+    }
+}
+
+impl Add for Jet {
+    type Output = Jet;
+    #[inline]
+    fn add(self, o: Jet) -> Jet {
+        Jet::new(self.v + o.v, self.d + o.d, self.dd + o.dd)
+    }
+}
+
+impl Sub for Jet {
+    type Output = Jet;
+    #[inline]
+    fn sub(self, o: Jet) -> Jet {
+        Jet::new(self.v - o.v, self.d - o.d, self.dd - o.dd)
+    }
+}
+
+impl Neg for Jet {
+    type Output = Jet;
+    #[inline]
+    fn neg(self) -> Jet {
+        Jet::new(-self.v, -self.d, -self.dd)
+    }
+}
+
+impl Mul for Jet {
+    type Output = Jet;
+    /// Leibniz: (uv)'' = u''v + 2u'v' + uv''.
+    #[inline]
+    fn mul(self, o: Jet) -> Jet {
+        Jet::new(
+            self.v * o.v,
+            self.d * o.v + self.v * o.d,
+            self.dd * o.v + 2.0 * self.d * o.d + self.v * o.dd,
+        )
+    }
+}
+
+impl Mul<f64> for Jet {
+    type Output = Jet;
+    #[inline]
+    fn mul(self, k: f64) -> Jet {
+        self.scale(k)
+    }
+}
+
+impl Add<f64> for Jet {
+    type Output = Jet;
+    #[inline]
+    fn add(self, k: f64) -> Jet {
+        Jet::new(self.v + k, self.d, self.dd)
+    }
+}
+
+impl Div for Jet {
+    type Output = Jet;
+    #[inline]
+    fn div(self, o: Jet) -> Jet {
+        self * o.recip()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A jet of u(t) = t^2 + 0.3 t evaluated at t.
+    fn poly(t: f64) -> Jet {
+        Jet::new(t * t + 0.3 * t, 2.0 * t + 0.3, 2.0)
+    }
+
+    /// Central differences of the jet's value agree with its carried derivatives.
+    fn check(f: impl Fn(Jet) -> Jet, t: f64) {
+        let h = 1e-4;
+        let (a, b, c) = (f(poly(t - h)).v, f(poly(t)), f(poly(t + h)).v);
+        let d_fd = (c - a) / (2.0 * h);
+        let dd_fd = (c - 2.0 * b.v + a) / (h * h);
+        assert!((b.d - d_fd).abs() < 1e-6 * (1.0 + d_fd.abs()), "d {} vs {}", b.d, d_fd);
+        assert!((b.dd - dd_fd).abs() < 1e-3 * (1.0 + dd_fd.abs()), "dd {} vs {}", b.dd, dd_fd);
+    }
+
+    #[test]
+    fn jet_derivatives_match_finite_differences() {
+        for &t in &[0.2, 0.7, 1.9] {
+            check(|u| u.sin_cos().0, t);
+            check(|u| u.sin_cos().1, t);
+            check(|u| u.exp(), t);
+            check(|u| u.recip(), t);
+            check(|u| u * u.sin_cos().0 - u.exp() / (u + 2.0), t);
+        }
+    }
+}

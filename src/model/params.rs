@@ -1,0 +1,369 @@
+//! Model parameters, gait inputs and their validation (spec sections 2, 3, 5, 9).
+//!
+//! Every default is the spec's. Validation names the offending field and value
+//! and never panics.
+use serde::{Deserialize, Serialize};
+
+use super::ModelError;
+
+/// Body dimensions and density (spec section 2). Lengths in m, density in kg/m^3.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BodyParams {
+    /// L, m.
+    pub length: f64,
+    /// l_h, m: length of the half-ellipsoid head.
+    pub head_length: f64,
+    /// a_h, m: in-plane half-width at the end of the head.
+    pub head_half_width: f64,
+    /// b_h, m: vertical half-height at the end of the head.
+    pub head_half_height: f64,
+    /// a_t, m: in-plane half-width at the tail tip.
+    pub tail_half_width: f64,
+    /// b_t, m: vertical half-height at the tail tip.
+    pub tail_half_height: f64,
+    /// rho_b, kg/m^3.
+    pub density: f64,
+}
+
+impl Default for BodyParams {
+    fn default() -> Self {
+        BodyParams {
+            length: 1.0,
+            head_length: 0.10,
+            head_half_width: 0.04,
+            head_half_height: 0.06,
+            tail_half_width: 0.01,
+            tail_half_height: 0.04,
+            density: 1000.0,
+        }
+    }
+}
+
+/// The surrounding fluid.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FluidParams {
+    /// rho, kg/m^3.
+    pub density: f64,
+    /// nu, m^2/s.
+    pub kinematic_viscosity: f64,
+}
+
+impl Default for FluidParams {
+    fn default() -> Self {
+        FluidParams { density: 1000.0, kinematic_viscosity: 1e-6 }
+    }
+}
+
+/// Fluid-load coefficients and switches (spec section 5).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HydroParams {
+    /// C_d2: transverse drag coefficient.
+    pub cd2: f64,
+    /// C_p: nose pressure-drag coefficient.
+    pub cp: f64,
+    /// k: axial added-mass coefficient of the head (Lamb).
+    pub k_axial: f64,
+    /// Re_tr: laminar/turbulent transition of the local Reynolds number.
+    pub re_transition: f64,
+    /// Blasius coefficient of C_f = c Re_X^(-1/2) (0.664); 0 switches friction off below Re_tr.
+    pub cf_laminar: f64,
+    /// Turbulent coefficient of C_f = c Re_X^(-1/5) (0.0592); 0 switches friction off above Re_tr.
+    pub cf_turbulent: f64,
+    /// The Lighthill tail force F_rT on/off.
+    pub tail_force: bool,
+}
+
+impl Default for HydroParams {
+    fn default() -> Self {
+        HydroParams {
+            cd2: 1.98,
+            cp: 0.036,
+            k_axial: 0.32,
+            re_transition: 5e5,
+            cf_laminar: 0.664,
+            cf_turbulent: 0.0592,
+            tail_force: true,
+        }
+    }
+}
+
+/// Which curvature law drives the body (spec section 3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GaitLaw {
+    /// Law 1: kappa = d2y/dX2 of Tytell's lateral deflection y = A e^{alpha(X/L-1)} sin(kX - phi).
+    LateralDeflection,
+    /// Law 2: kappa = K0 e^{alpha(X/L-1)} sin(kX - phi).
+    CurvatureWave,
+}
+
+impl GaitLaw {
+    /// The FMU's integer code: 1 or 2.
+    pub fn code(self) -> i32 {
+        match self {
+            GaitLaw::LateralDeflection => 1,
+            GaitLaw::CurvatureWave => 2,
+        }
+    }
+
+    pub fn from_code(code: i32) -> Result<Self, ModelError> {
+        match code {
+            1 => Ok(GaitLaw::LateralDeflection),
+            2 => Ok(GaitLaw::CurvatureWave),
+            _ => Err(ModelError::InvalidParameter {
+                name: "gait.law",
+                value: code as f64,
+                reason: "must be 1 (lateral deflection) or 2 (curvature wave)",
+            }),
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GaitParams {
+    pub law: GaitLaw,
+    /// tau, s: time constant of the critically damped input filters.
+    pub time_constant: f64,
+}
+
+impl Default for GaitParams {
+    fn default() -> Self {
+        GaitParams { law: GaitLaw::LateralDeflection, time_constant: 0.1 }
+    }
+}
+
+/// Discretisation and integrator settings (spec section 9).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SolverParams {
+    /// N: number of cells along the body.
+    pub cells: usize,
+    pub rel_tol: f64,
+    pub abs_tol: f64,
+    /// Largest internal step, s.
+    pub max_step: f64,
+}
+
+impl Default for SolverParams {
+    fn default() -> Self {
+        SolverParams { cells: 100, rel_tol: 1e-6, abs_tol: 1e-9, max_step: 0.05 }
+    }
+}
+
+/// Initial pose and speed; the body starts straight.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct InitialParams {
+    /// Nose position, m.
+    pub x: f64,
+    pub y: f64,
+    /// Direction the nose points, rad from e1.
+    pub heading: f64,
+    /// Forward speed, m/s.
+    pub speed: f64,
+}
+
+/// Everything fixed for a run (a few fields are tunable, see [`Tunables`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct Params {
+    pub body: BodyParams,
+    pub fluid: FluidParams,
+    pub hydro: HydroParams,
+    pub gait: GaitParams,
+    pub solver: SolverParams,
+    pub initial: InitialParams,
+}
+
+/// The parameters that may change during a run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Tunables {
+    pub cd2: f64,
+    pub cp: f64,
+    pub time_constant: f64,
+}
+
+/// Smallest and largest number of cells accepted.
+pub const CELLS_RANGE: (usize, usize) = (8, 4000);
+
+fn require(name: &'static str, value: f64, ok: bool, reason: &'static str) -> Result<(), ModelError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidParameter { name, value, reason })
+    }
+}
+
+fn positive(name: &'static str, value: f64) -> Result<(), ModelError> {
+    require(name, value, value > 0.0, "must be finite and > 0")
+}
+
+fn non_negative(name: &'static str, value: f64) -> Result<(), ModelError> {
+    require(name, value, value >= 0.0, "must be finite and >= 0")
+}
+
+fn finite(name: &'static str, value: f64) -> Result<(), ModelError> {
+    require(name, value, true, "must be finite")
+}
+
+impl Tunables {
+    pub fn validate(&self) -> Result<(), ModelError> {
+        non_negative("hydro.cd2", self.cd2)?;
+        non_negative("hydro.cp", self.cp)?;
+        positive("gait.time_constant", self.time_constant)
+    }
+}
+
+impl Params {
+    pub fn tunables(&self) -> Tunables {
+        Tunables { cd2: self.hydro.cd2, cp: self.hydro.cp, time_constant: self.gait.time_constant }
+    }
+
+    pub fn set_tunables(&mut self, t: Tunables) {
+        self.hydro.cd2 = t.cd2;
+        self.hydro.cp = t.cp;
+        self.gait.time_constant = t.time_constant;
+    }
+
+    /// Checks every field; the first offence is reported with its name and value.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let b = &self.body;
+        positive("body.length", b.length)?;
+        positive("body.head_length", b.head_length)?;
+        require(
+            "body.head_length",
+            b.head_length,
+            b.head_length < b.length,
+            "must be shorter than body.length",
+        )?;
+        positive("body.head_half_width", b.head_half_width)?;
+        positive("body.head_half_height", b.head_half_height)?;
+        positive("body.tail_half_width", b.tail_half_width)?;
+        positive("body.tail_half_height", b.tail_half_height)?;
+        positive("body.density", b.density)?;
+        positive("fluid.density", self.fluid.density)?;
+        positive("fluid.kinematic_viscosity", self.fluid.kinematic_viscosity)?;
+        let h = &self.hydro;
+        non_negative("hydro.k_axial", h.k_axial)?;
+        positive("hydro.re_transition", h.re_transition)?;
+        non_negative("hydro.cf_laminar", h.cf_laminar)?;
+        non_negative("hydro.cf_turbulent", h.cf_turbulent)?;
+        self.tunables().validate()?;
+        let s = &self.solver;
+        let cells = s.cells as f64;
+        require(
+            "solver.cells",
+            cells,
+            (CELLS_RANGE.0..=CELLS_RANGE.1).contains(&s.cells),
+            "must be between 8 and 4000",
+        )?;
+        require("solver.rel_tol", s.rel_tol, s.rel_tol > 0.0 && s.rel_tol < 1.0, "must lie in (0, 1)")?;
+        require("solver.abs_tol", s.abs_tol, s.abs_tol > 0.0 && s.abs_tol < 1.0, "must lie in (0, 1)")?;
+        positive("solver.max_step", s.max_step)?;
+        finite("initial.x", self.initial.x)?;
+        finite("initial.y", self.initial.y)?;
+        finite("initial.heading", self.initial.heading)?;
+        finite("initial.speed", self.initial.speed)
+    }
+}
+
+/// The gait inputs (spec section 3), held between calls to `advance_to`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GaitInputs {
+    /// A, m (law 1).
+    pub amplitude: f64,
+    /// K0, 1/m (law 2).
+    pub curvature_amplitude: f64,
+    /// alpha: envelope growth towards the tail (both laws).
+    pub alpha: f64,
+    /// lambda, m.
+    pub wavelength: f64,
+    /// f = 1/T, Hz; negative: the wave travels head-wards.
+    pub frequency: f64,
+    /// K_turn, 1/m: uniform curvature added to the wave.
+    pub turn_curvature: f64,
+}
+
+impl Default for GaitInputs {
+    /// The paper's initial gait (table 1): A = 0.08 m, alpha = 3, lambda = 1 m, T = 0.75 s.
+    fn default() -> Self {
+        GaitInputs {
+            amplitude: 0.08,
+            curvature_amplitude: 0.0,
+            alpha: 3.0,
+            wavelength: 1.0,
+            frequency: 1.0 / 0.75,
+            turn_curvature: 0.0,
+        }
+    }
+}
+
+impl GaitInputs {
+    /// All inputs off: the body stays straight.
+    pub fn at_rest() -> Self {
+        GaitInputs { amplitude: 0.0, curvature_amplitude: 0.0, turn_curvature: 0.0, ..Self::default() }
+    }
+
+    /// The values as an array in filter order: A, K0, alpha, lambda, f, K_turn.
+    pub fn to_array(&self) -> [f64; 6] {
+        [
+            self.amplitude,
+            self.curvature_amplitude,
+            self.alpha,
+            self.wavelength,
+            self.frequency,
+            self.turn_curvature,
+        ]
+    }
+
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let named = [
+            ("gait.amplitude", self.amplitude),
+            ("gait.curvature_amplitude", self.curvature_amplitude),
+            ("gait.alpha", self.alpha),
+            ("gait.wavelength", self.wavelength),
+            ("gait.frequency", self.frequency),
+            ("gait.turn_curvature", self.turn_curvature),
+        ];
+        for (name, value) in named {
+            if !value.is_finite() {
+                return Err(ModelError::InvalidInput { name, value, reason: "must be finite" });
+            }
+        }
+        if self.wavelength <= 0.0 {
+            return Err(ModelError::InvalidInput {
+                name: "gait.wavelength",
+                value: self.wavelength,
+                reason: "must be > 0",
+            });
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_errors_name_the_field() {
+        Params::default().validate().unwrap();
+        let mut p = Params::default();
+        p.body.head_length = 2.0;
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.contains("body.head_length") && e.contains('2'), "{e}");
+        let mut p = Params::default();
+        p.solver.cells = 3;
+        assert!(p.validate().unwrap_err().to_string().contains("solver.cells"));
+        let mut p = Params::default();
+        p.fluid.density = f64::NAN;
+        assert!(p.validate().unwrap_err().to_string().contains("fluid.density"));
+        let g = GaitInputs { wavelength: 0.0, ..GaitInputs::default() };
+        assert!(g.validate().unwrap_err().to_string().contains("gait.wavelength"));
+    }
+}
