@@ -63,8 +63,12 @@ const LEVEL: f64 = TAU / SAMPLES_PER_CYCLE as f64;
 impl CycleTracker {
     /// A tracker whose first cycle starts at the initial state if phi is on a boundary there.
     pub fn new(t: f64, y: &State, tail: Vec2) -> Self {
-        let mut tracker =
-            CycleTracker { start: None, tail_samples: Vec::with_capacity(4 * SAMPLES_PER_CYCLE as usize), completed: 0, last: None };
+        let mut tracker = CycleTracker {
+            start: None,
+            tail_samples: Vec::with_capacity(4 * SAMPLES_PER_CYCLE as usize),
+            completed: 0,
+            last: None,
+        };
         if (y[state::PHASE] / TAU).fract() == 0.0 {
             tracker.begin(t, y, tail);
         }
@@ -96,7 +100,9 @@ impl CycleTracker {
         let levels: Vec<i64> = if phase1 > phase0 {
             (((phase0 / LEVEL).floor() as i64 + 1)..=((phase1 / LEVEL).floor() as i64)).collect()
         } else if phase1 < phase0 {
-            (((phase1 / LEVEL).ceil() as i64)..=((phase0 / LEVEL).ceil() as i64 - 1)).rev().collect()
+            (((phase1 / LEVEL).ceil() as i64)..=((phase0 / LEVEL).ceil() as i64 - 1))
+                .rev()
+                .collect()
         } else {
             Vec::new()
         };
@@ -104,7 +110,11 @@ impl CycleTracker {
             .into_iter()
             .map(|l| {
                 let time = locate(step, phase0, l as f64 * LEVEL);
-                Crossing { time, state: step.state_at(time), boundary: l.rem_euclid(SAMPLES_PER_CYCLE) == 0 }
+                Crossing {
+                    time,
+                    state: step.state_at(time),
+                    boundary: l.rem_euclid(SAMPLES_PER_CYCLE) == 0,
+                }
             })
             .collect()
     }
@@ -129,7 +139,12 @@ impl CycleTracker {
         self.begin(c.time, &c.state, tail);
     }
 
-    fn close(&self, start: CycleStart, end: &Crossing, towed_drag: impl Fn(f64) -> f64) -> Option<CycleMetrics> {
+    fn close(
+        &self,
+        start: CycleStart,
+        end: &Crossing,
+        towed_drag: impl Fn(f64) -> f64,
+    ) -> Option<CycleMetrics> {
         let duration = end.time - start.time;
         if duration <= 0.0 {
             return None;
@@ -139,11 +154,24 @@ impl CycleTracker {
         let distance = dot(travel, travel).sqrt();
         let mean_speed = distance / duration;
         let mean_power = (end.state[state::ENERGY_FLUID] - start.energy_fluid) / duration;
-        let mean_actuation_power = (end.state[state::ENERGY_ACTUATION] - start.energy_actuation) / duration;
-        let efficiency = if mean_power > 0.0 { towed_drag(mean_speed) * mean_speed / mean_power } else { 0.0 };
-        let direction = if distance > 0.0 { [travel[0] / distance, travel[1] / distance] } else { [0.0, 0.0] };
+        let mean_actuation_power =
+            (end.state[state::ENERGY_ACTUATION] - start.energy_actuation) / duration;
+        let efficiency = if mean_power > 0.0 {
+            towed_drag(mean_speed) * mean_speed / mean_power
+        } else {
+            0.0
+        };
+        let direction = if distance > 0.0 {
+            [travel[0] / distance, travel[1] / distance]
+        } else {
+            [0.0, 0.0]
+        };
         let tail_amplitude = peak_to_peak(&self.tail_samples, perp(direction));
-        let strouhal = if mean_speed > 0.0 { tail_amplitude / (duration * mean_speed) } else { 0.0 };
+        let strouhal = if mean_speed > 0.0 {
+            tail_amplitude / (duration * mean_speed)
+        } else {
+            0.0
+        };
         Some(CycleMetrics {
             start_time: start.time,
             duration,
@@ -167,8 +195,16 @@ fn locate(step: &DenseStep, phase0: f64, level: f64) -> f64 {
     }
     let mut side = 0;
     for _ in 0..60 {
-        let t = if fb != fa { b - fb * (b - a) / (fb - fa) } else { 0.5 * (a + b) };
-        let t = if t > a.min(b) && t < a.max(b) { t } else { 0.5 * (a + b) };
+        let t = if fb != fa {
+            b - fb * (b - a) / (fb - fa)
+        } else {
+            0.5 * (a + b)
+        };
+        let t = if t > a.min(b) && t < a.max(b) {
+            t
+        } else {
+            0.5 * (a + b)
+        };
         let ft = step.component_at(state::PHASE, t) - level;
         if ft == 0.0 || (b - a).abs() <= 1e-15 * b.abs().max(1.0) {
             return t;
@@ -205,7 +241,11 @@ fn peak_to_peak(samples: &[Vec2], normal: Vec2) -> f64 {
         }
         let (a, b, c) = (s[i - 1], s[i], s[i + 1]);
         let curv = a - 2.0 * b + c;
-        if curv == 0.0 { b } else { b - (c - a) * (c - a) / (8.0 * curv) }
+        if curv == 0.0 {
+            b
+        } else {
+            b - (c - a) * (c - a) / (8.0 * curv)
+        }
     };
     let argmax = (0..s.len()).fold(0, |m, i| if s[i] > s[m] { i } else { m });
     let argmin = (0..s.len()).fold(0, |m, i| if s[i] < s[m] { i } else { m });
@@ -219,8 +259,9 @@ mod tests {
     #[test]
     fn parabolic_refinement_recovers_a_sampled_cosine_peak() {
         let n = 33;
-        let samples: Vec<Vec2> =
-            (0..n).map(|j| [0.0, (TAU * j as f64 / 32.0 + 0.37).cos()]).collect();
+        let samples: Vec<Vec2> = (0..n)
+            .map(|j| [0.0, (TAU * j as f64 / 32.0 + 0.37).cos()])
+            .collect();
         let app = peak_to_peak(&samples, [0.0, 1.0]);
         assert!((app - 2.0).abs() < 2e-3, "{app}");
     }

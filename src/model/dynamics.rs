@@ -114,7 +114,12 @@ struct Nose {
 
 impl Dynamics {
     pub fn new(params: &Params) -> Self {
-        let geom = Geometry::new(&params.body, &params.fluid, &params.hydro, params.solver.cells);
+        let geom = Geometry::new(
+            &params.body,
+            &params.fluid,
+            &params.hydro,
+            params.solver.cells,
+        );
         Dynamics {
             work: Workspace::with_cells(geom.cells),
             resistance: Resistance::new(&params.fluid, &params.hydro),
@@ -136,7 +141,15 @@ impl Dynamics {
     fn gait_jets(&self, y: &State, targets: &[f64; N_FILTERS]) -> GaitJets {
         let values: [f64; N_FILTERS] = std::array::from_fn(|k| y[state::FILTER + k]);
         let rates: [f64; N_FILTERS] = std::array::from_fn(|k| y[state::FILTER_RATE + k]);
-        GaitJets::new(self.law, self.geom.length, &values, &rates, targets, self.time_constant, y[state::PHASE])
+        GaitJets::new(
+            self.law,
+            self.geom.length,
+            &values,
+            &rates,
+            targets,
+            self.time_constant,
+            y[state::PHASE],
+        )
     }
 
     /// The shape and world kinematics at state y (spec sections 3, 4), into the workspace.
@@ -148,12 +161,22 @@ impl Dynamics {
         }
         shape.integrate(&self.geom);
         let head = Self::head_state(y);
-        world_kinematics(&head, &self.work.shape, &mut self.work.cells, &mut self.work.nodes);
+        world_kinematics(
+            &head,
+            &self.work.shape,
+            &mut self.work.cells,
+            &mut self.work.nodes,
+        );
         head
     }
 
     /// State derivative and the evaluation's loads and powers.
-    pub fn evaluate(&mut self, y: &State, targets: &[f64; N_FILTERS], dy: &mut State) -> Evaluation {
+    pub fn evaluate(
+        &mut self,
+        y: &State,
+        targets: &[f64; N_FILTERS],
+        dy: &mut State,
+    ) -> Evaluation {
         let head = self.kinematics(y, targets);
         let nose = nose_frame(&head);
         let tail = self.tail_load(&head);
@@ -172,7 +195,8 @@ impl Dynamics {
             &mut self.work.bending,
         );
         let shape = &self.work.shape;
-        let power_actuation = loads::actuation_power(&self.geom, &self.work.bending, |i| shape.kappa[i].d);
+        let power_actuation =
+            loads::actuation_power(&self.geom, &self.work.bending, |i| shape.kappa[i].d);
         let power_fluid = self.fluid_power(&head, tail, nose_force);
         let eval = Evaluation {
             head_acceleration: qdd,
@@ -186,14 +210,21 @@ impl Dynamics {
         eval
     }
 
-    fn fill_derivative(&self, y: &State, targets: &[f64; N_FILTERS], e: &Evaluation, dy: &mut State) {
+    fn fill_derivative(
+        &self,
+        y: &State,
+        targets: &[f64; N_FILTERS],
+        e: &Evaluation,
+        dy: &mut State,
+    ) {
         dy[state::POSE..state::POSE + 3].copy_from_slice(&y[state::RATE..state::RATE + 3]);
         dy[state::RATE..state::RATE + 3].copy_from_slice(&e.head_acceleration);
         dy[state::PHASE] = TAU * y[state::FILTER + gait::FREQUENCY];
         for k in 0..N_FILTERS {
             let (v, r) = (y[state::FILTER + k], y[state::FILTER_RATE + k]);
             dy[state::FILTER + k] = r;
-            dy[state::FILTER_RATE + k] = gait::filter_acceleration(targets[k], v, r, self.time_constant);
+            dy[state::FILTER_RATE + k] =
+                gait::filter_acceleration(targets[k], v, r, self.time_constant);
         }
         dy[state::ENERGY_FLUID] = e.power_fluid;
         dy[state::ENERGY_ACTUATION] = e.power_actuation;
@@ -210,7 +241,12 @@ impl Dynamics {
     }
 
     /// M q'' = b of spec section 6, moments about the head point r0.
-    fn assemble(&mut self, head: &HeadState, nose: &Nose, tail: Vec2) -> (Matrix3<f64>, Vector3<f64>) {
+    fn assemble(
+        &mut self,
+        head: &HeadState,
+        nose: &Nose,
+        tail: Vec2,
+    ) -> (Matrix3<f64>, Vector3<f64>) {
         let g = &self.geom;
         let h = g.h;
         let mut m = Matrix3::zeros();
@@ -218,7 +254,10 @@ impl Dynamics {
         for i in 0..g.cells {
             let k = &self.work.cells[i];
             let (mu, ma2, j) = (g.mu[i], g.ma2[i], g.j[i]);
-            let f_free = add(fluid::reactive_force_free(ma2, k), self.resistance.cell_viscous_force(g, i, k));
+            let f_free = add(
+                fluid::reactive_force_free(ma2, k),
+                self.resistance.cell_viscous_force(g, i, k),
+            );
             let tau = fluid::reactive_torque(ma2, k);
             self.work.force_free[i] = f_free;
             self.work.torque[i] = tau;
@@ -249,7 +288,10 @@ impl Dynamics {
         m[(2, 0)] = m[(0, 2)];
         m[(2, 1)] = m[(1, 2)];
         let point = add(
-            add(self.resistance.nose_drag(g, nose.v1, t1), scale(t1, -ma1 * head.omega0 * nose.v2)),
+            add(
+                self.resistance.nose_drag(g, nose.v1, t1),
+                scale(t1, -ma1 * head.omega0 * nose.v2),
+            ),
             tail,
         );
         b[0] += point[0];
@@ -261,7 +303,10 @@ impl Dynamics {
     /// F_rH + F_vH once q'' is known, N.
     fn nose_loads(&self, head: &HeadState, nose: &Nose, qdd: [f64; 3]) -> Vec2 {
         let dv1 = dot([qdd[0], qdd[1]], nose.t1) + head.omega0 * nose.v2;
-        add(scale(nose.t1, -self.geom.ma1_head * dv1), self.resistance.nose_drag(&self.geom, nose.v1, nose.t1))
+        add(
+            scale(nose.t1, -self.geom.ma1_head * dv1),
+            self.resistance.nose_drag(&self.geom, nose.v1, nose.t1),
+        )
     }
 
     /// r'', omega', the full lineic fluid force and the net loads of every cell.
@@ -270,7 +315,10 @@ impl Dynamics {
         let w = &mut self.work;
         for i in 0..g.cells {
             let k = &w.cells[i];
-            let acc = add(add([qdd[0], qdd[1]], scale(perp(k.point.d), qdd[2])), k.point.acc_free);
+            let acc = add(
+                add([qdd[0], qdd[1]], scale(perp(k.point.d), qdd[2])),
+                k.point.acc_free,
+            );
             let spin = qdd[2] + k.phi_dd;
             let t2 = perp(k.t1);
             let force = sub(w.force_free[i], scale(t2, g.ma2[i] * dot(acc, t2)));
@@ -308,7 +356,10 @@ impl Dynamics {
     pub fn kinetic_energy(&self) -> f64 {
         let (g, w) = (&self.geom, &self.work);
         0.5 * (0..g.cells)
-            .map(|i| g.mu[i] * dot(w.cells[i].point.vel, w.cells[i].point.vel) + g.j[i] * w.cells[i].omega.powi(2))
+            .map(|i| {
+                g.mu[i] * dot(w.cells[i].point.vel, w.cells[i].point.vel)
+                    + g.j[i] * w.cells[i].omega.powi(2)
+            })
             .sum::<f64>()
             * g.h
     }
@@ -320,7 +371,10 @@ impl Dynamics {
         let (mut p, mut l) = ([0.0; 2], 0.0);
         for i in 0..g.cells {
             let k = &w.cells[i];
-            let local = add(scale(k.point.vel, g.mu[i]), scale(perp(k.t1), g.ma2[i] * k.v2));
+            let local = add(
+                scale(k.point.vel, g.mu[i]),
+                scale(perp(k.t1), g.ma2[i] * k.v2),
+            );
             p = add(p, scale(local, g.h));
             l += g.h * (cross(add(head.r0, k.point.d), local) + g.j[i] * k.omega);
         }
@@ -340,7 +394,11 @@ impl Dynamics {
 
 fn nose_frame(head: &HeadState) -> Nose {
     let t1 = [head.theta0.cos(), head.theta0.sin()];
-    Nose { t1, v1: dot(head.v0, t1), v2: dot(head.v0, perp(t1)) }
+    Nose {
+        t1,
+        v1: dot(head.v0, t1),
+        v2: dot(head.v0, perp(t1)),
+    }
 }
 
 /// Solves the 3x3 symmetric positive definite system; NaN when it is not (a non-finite state).

@@ -4,16 +4,28 @@ use thiserror::Error;
 #[derive(Clone, Debug, PartialEq, Error)]
 pub enum ModelError {
     #[error("invalid parameter {name} = {value}: {reason}")]
-    InvalidParameter { name: &'static str, value: f64, reason: &'static str },
+    InvalidParameter {
+        name: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
     #[error("invalid input {name} = {value}: {reason}")]
-    InvalidInput { name: &'static str, value: f64, reason: &'static str },
+    InvalidInput {
+        name: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
     #[error("cannot advance to t = {target} s: it is before the current time {time} s")]
     TimeGoesBackwards { time: f64, target: f64 },
-    #[error("integrator step size underflow at t = {time} s (step {step} s); the state is kept at t = {time} s")]
+    #[error(
+        "integrator step size underflow at t = {time} s (step {step} s); the state is kept at t = {time} s"
+    )]
     StepSizeUnderflow { time: f64, step: f64 },
     #[error("non-finite state at t = {time} s; the state is kept at t = {time} s")]
     NonFiniteState { time: f64 },
-    #[error("more than {steps} internal steps in one advance from t = {time} s; the state is kept at t = {time} s")]
+    #[error(
+        "more than {steps} internal steps in one advance from t = {time} s; the state is kept at t = {time} s"
+    )]
     TooManySteps { time: f64, steps: usize },
     #[error("snapshot does not fit this swimmer: {reason}")]
     IncompatibleSnapshot { reason: String },

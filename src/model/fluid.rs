@@ -75,20 +75,28 @@ impl Resistance {
         } else {
             0.0
         };
-        [drag * t2[0] + friction * k.t1[0], drag * t2[1] + friction * k.t1[1]]
+        [
+            drag * t2[0] + friction * k.t1[0],
+            drag * t2[1] + friction * k.t1[1],
+        ]
     }
 
     /// Nose pressure drag F_vH = -(1/2) rho C_p S |v1(0)| v1(0) t1(0), N.
     #[inline]
     pub fn nose_drag(&self, geom: &Geometry, v1_nose: f64, t1_nose: Vec2) -> Vec2 {
-        scale(t1_nose, -0.5 * self.rho * self.cp * geom.nose_area * v1_nose.abs() * v1_nose)
+        scale(
+            t1_nose,
+            -0.5 * self.rho * self.cp * geom.nose_area * v1_nose.abs() * v1_nose,
+        )
     }
 
     /// F_r(v): drag of the straight body towed at speed v (spec section 8), N.
     pub fn towed_drag(&self, geom: &Geometry, speed: f64) -> f64 {
         let v = speed.abs();
         let friction: f64 = (0..geom.cells)
-            .map(|i| 0.5 * self.rho * geom.perimeter[i] * self.cell_friction_integral(geom, i, v) * v * v)
+            .map(|i| {
+                0.5 * self.rho * geom.perimeter[i] * self.cell_friction_integral(geom, i, v) * v * v
+            })
             .sum();
         friction + 0.5 * self.rho * self.cp * geom.nose_area * v * v
     }
@@ -100,7 +108,10 @@ impl Resistance {
 pub fn reactive_force_free(ma2: f64, k: &CellKinematics) -> Vec2 {
     let t2 = perp(k.t1);
     let c = ma2 * k.omega;
-    [c * (k.v1 * t2[0] + k.v2 * k.t1[0]), c * (k.v1 * t2[1] + k.v2 * k.t1[1])]
+    [
+        c * (k.v1 * t2[0] + k.v2 * k.t1[0]),
+        c * (k.v1 * t2[1] + k.v2 * k.t1[1]),
+    ]
 }
 
 /// The reactive lineic torque tau_r = -m_a2 v1 v2 about e3, N m/m.
@@ -123,7 +134,11 @@ mod tests {
     use crate::model::params::{BodyParams, FluidParams, HydroParams};
 
     fn setup() -> (Geometry, Resistance) {
-        let (b, f, h) = (BodyParams::default(), FluidParams::default(), HydroParams::default());
+        let (b, f, h) = (
+            BodyParams::default(),
+            FluidParams::default(),
+            HydroParams::default(),
+        );
         (Geometry::new(&b, &f, &h, 100), Resistance::new(&f, &h))
     }
 
@@ -132,14 +147,19 @@ mod tests {
         let (g, r) = setup();
         // Laminar everywhere at low speed: sum over cells = 0.664 sqrt(nu/v) 2 sqrt(L).
         let v = 0.1;
-        let total: f64 = (0..g.cells).map(|i| r.cell_friction_integral(&g, i, v)).sum();
+        let total: f64 = (0..g.cells)
+            .map(|i| r.cell_friction_integral(&g, i, v))
+            .sum();
         let exact = 0.664 * (1e-6f64 / v).sqrt() * 2.0;
         assert!((total - exact).abs() < 1e-14, "{total} vs {exact}");
         // With the transition inside the body, the two laws join at X_tr = Re_tr nu / v.
         let v = 1.0;
         let xt: f64 = 0.5;
-        let total: f64 = (0..g.cells).map(|i| r.cell_friction_integral(&g, i, v)).sum();
-        let exact = 0.664 * 1e-3 * 2.0 * xt.sqrt() + 0.0592 * 1e-6f64.powf(0.2) * 1.25 * (1.0 - xt.powf(0.8));
+        let total: f64 = (0..g.cells)
+            .map(|i| r.cell_friction_integral(&g, i, v))
+            .sum();
+        let exact = 0.664 * 1e-3 * 2.0 * xt.sqrt()
+            + 0.0592 * 1e-6f64.powf(0.2) * 1.25 * (1.0 - xt.powf(0.8));
         assert!((total - exact).abs() < 1e-14, "{total} vs {exact}");
         assert_eq!(r.cell_friction_integral(&g, 0, 0.0), 0.0);
     }

@@ -64,7 +64,11 @@ impl GaitJets {
         phase: f64,
     ) -> Self {
         let jet = |i: usize| {
-            Jet::new(values[i], rates[i], filter_acceleration(targets[i], values[i], rates[i], time_constant))
+            Jet::new(
+                values[i],
+                rates[i],
+                filter_acceleration(targets[i], values[i], rates[i], time_constant),
+            )
         };
         let amplitude = match law {
             GaitLaw::LateralDeflection => jet(AMPLITUDE),
@@ -115,7 +119,15 @@ mod tests {
     #[test]
     fn law_one_is_the_second_derivative_of_the_deflection() {
         let values = [0.08, 0.0, 3.0, 1.0, 1.0 / 0.75, 0.0];
-        let g = GaitJets::new(GaitLaw::LateralDeflection, 1.0, &values, &[0.0; 6], &values, 0.1, 0.7);
+        let g = GaitJets::new(
+            GaitLaw::LateralDeflection,
+            1.0,
+            &values,
+            &[0.0; 6],
+            &values,
+            0.1,
+            0.7,
+        );
         let h = 1e-4;
         for &x in &[0.1, 0.5, 0.93] {
             let fd = (g.deflection(x + h) - 2.0 * g.deflection(x) + g.deflection(x - h)) / (h * h);
@@ -127,7 +139,15 @@ mod tests {
     #[test]
     fn a_settled_filter_has_the_frequency_as_phase_rate() {
         let values = [0.0, 1.0, 0.0, 0.5, 2.0, 0.3];
-        let g = GaitJets::new(GaitLaw::CurvatureWave, 1.0, &values, &[0.0; 6], &values, 0.1, 0.0);
+        let g = GaitJets::new(
+            GaitLaw::CurvatureWave,
+            1.0,
+            &values,
+            &[0.0; 6],
+            &values,
+            0.1,
+            0.0,
+        );
         assert!((g.phase.d - TAU * 2.0).abs() < 1e-12);
         let k = g.curvature(0.25);
         // K0 sin(kX - phi) + K_turn with k = 4 pi: sin(pi) = 0.

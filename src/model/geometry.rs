@@ -65,9 +65,18 @@ impl Geometry {
         let x_mid: Vec<f64> = (0..cells).map(|i| (i as f64 + 0.5) * h).collect();
         let axes: Vec<(f64, f64)> = x_mid.iter().map(|&x| half_axes(body, x)).collect();
         let pi = std::f64::consts::PI;
-        let mu: Vec<f64> = axes.iter().map(|&(a, b)| body.density * pi * a * b).collect();
-        let j = axes.iter().map(|&(a, b)| body.density * pi * a * a * a * b / 4.0).collect();
-        let ma2 = axes.iter().map(|&(_, b)| fluid.density * pi * b * b).collect();
+        let mu: Vec<f64> = axes
+            .iter()
+            .map(|&(a, b)| body.density * pi * a * b)
+            .collect();
+        let j = axes
+            .iter()
+            .map(|&(a, b)| body.density * pi * a * a * a * b / 4.0)
+            .collect();
+        let ma2 = axes
+            .iter()
+            .map(|&(_, b)| fluid.density * pi * b * b)
+            .collect();
         let height = axes.iter().map(|&(_, b)| 2.0 * b).collect();
         let perimeter = axes.iter().map(|&(a, b)| ellipse_perimeter(a, b)).collect();
         let (_, b_tail) = half_axes(body, length);
@@ -125,6 +134,11 @@ mod tests {
             * (ah * bh + (ah * (bt - bh) + bh * (at - ah)) / 2.0 + (at - ah) * (bt - bh) / 3.0);
         let exact = 1000.0 * (head + taper);
         let g = Geometry::new(&b, &FluidParams::default(), &HydroParams::default(), 4000);
-        assert!((g.mass - exact).abs() / exact < 1e-4, "{} vs {}", g.mass, exact);
+        assert!(
+            (g.mass - exact).abs() / exact < 1e-4,
+            "{} vs {}",
+            g.mass,
+            exact
+        );
     }
 }

@@ -66,7 +66,11 @@ impl DenseStep {
     /// The interpolated state at t in [t0, t1].
     pub fn state_at(&self, t: f64) -> State {
         let h = self.t1 - self.t0;
-        let th = if h > 0.0 { ((t - self.t0) / h).clamp(0.0, 1.0) } else { 1.0 };
+        let th = if h > 0.0 {
+            ((t - self.t0) / h).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
         let th1 = 1.0 - th;
         let [r1, r2, r3, r4, r5] = &self.coeffs;
         std::array::from_fn(|i| r1[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i]))))
@@ -75,7 +79,11 @@ impl DenseStep {
     /// One component at t, without building the whole state.
     pub fn component_at(&self, i: usize, t: f64) -> f64 {
         let h = self.t1 - self.t0;
-        let th = if h > 0.0 { ((t - self.t0) / h).clamp(0.0, 1.0) } else { 1.0 };
+        let th = if h > 0.0 {
+            ((t - self.t0) / h).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
         let th1 = 1.0 - th;
         let [r1, r2, r3, r4, r5] = &self.coeffs;
         r1[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i])))
@@ -124,7 +132,11 @@ impl Dopri5 {
             sum += e * e;
         }
         let norm = (sum / LEN as f64).sqrt();
-        if norm.is_finite() && y1.iter().all(|v| v.is_finite()) { norm } else { f64::INFINITY }
+        if norm.is_finite() && y1.iter().all(|v| v.is_finite()) {
+            norm
+        } else {
+            f64::INFINITY
+        }
     }
 
     /// Integrates from *t to t_end, calling `on_step` after every accepted step.
@@ -138,7 +150,10 @@ impl Dopri5 {
         mut on_step: impl FnMut(&mut S, &DenseStep),
     ) -> Result<(), ModelError> {
         if t_end < *t {
-            return Err(ModelError::TimeGoesBackwards { time: *t, target: t_end });
+            return Err(ModelError::TimeGoesBackwards {
+                time: *t,
+                target: t_end,
+            });
         }
         let span = t_end - *t;
         if span == 0.0 {
@@ -154,14 +169,20 @@ impl Dopri5 {
         while *t < t_end {
             steps += 1;
             if steps > step_limit {
-                return Err(ModelError::TooManySteps { time: *t, steps: step_limit });
+                return Err(ModelError::TooManySteps {
+                    time: *t,
+                    steps: step_limit,
+                });
             }
             let remaining = t_end - *t;
             let last = h >= remaining * (1.0 - 1e-12) || *t + h >= t_end;
             let h_try = if last { remaining } else { h };
             let min_step = MIN_STEP_FRACTION * t.abs().max(span).max(1.0);
             if h_try < min_step && !last {
-                return Err(ModelError::StepSizeUnderflow { time: *t, step: h_try });
+                return Err(ModelError::StepSizeUnderflow {
+                    time: *t,
+                    step: h_try,
+                });
             }
             let trial = self.trial(sys, *t, y, &k1, h_try);
             let norm = self.error_norm(y, &trial.y1, &trial.error);
@@ -174,15 +195,26 @@ impl Dopri5 {
                 self.accepted_steps += 1;
                 on_step(sys, &dense);
                 let factor = (SAFETY * norm.powf(-0.2)).clamp(MIN_SHRINK, MAX_GROWTH);
-                let factor = if rejected_last { factor.min(1.0) } else { factor };
+                let factor = if rejected_last {
+                    factor.min(1.0)
+                } else {
+                    factor
+                };
                 let proposed = (h_try * factor).min(self.max_step);
                 // A step cut short to land on t_end says nothing about the step size: keep h.
-                h = if last && h_try < h { h.max(proposed) } else { proposed };
+                h = if last && h_try < h {
+                    h.max(proposed)
+                } else {
+                    proposed
+                };
                 rejected_last = false;
             } else {
                 self.rejected_steps += 1;
-                let factor =
-                    if norm.is_finite() { (SAFETY * norm.powf(-0.2)).clamp(MIN_SHRINK, 1.0) } else { MIN_SHRINK };
+                let factor = if norm.is_finite() {
+                    (SAFETY * norm.powf(-0.2)).clamp(MIN_SHRINK, 1.0)
+                } else {
+                    MIN_SHRINK
+                };
                 h = h_try * factor;
                 rejected_last = true;
                 if h < min_step {
@@ -222,7 +254,12 @@ impl Dopri5 {
         }
         self.evaluations += 6;
         let error = std::array::from_fn(|i| {
-            h * (E1 * k[0][i] + E3 * k[2][i] + E4 * k[3][i] + E5 * k[4][i] + E6 * k[5][i] + E7 * k[6][i])
+            h * (E1 * k[0][i]
+                + E3 * k[2][i]
+                + E4 * k[3][i]
+                + E5 * k[4][i]
+                + E6 * k[5][i]
+                + E7 * k[6][i])
         });
         Trial { y1, k, error }
     }
@@ -247,8 +284,13 @@ impl DenseStep {
             coeffs[1][i] = diff;
             coeffs[2][i] = bspl;
             coeffs[3][i] = diff - h * k[6][i] - bspl;
-            coeffs[4][i] =
-                h * (D1 * k[0][i] + D3 * k[2][i] + D4 * k[3][i] + D5 * k[4][i] + D6 * k[5][i] + D7 * k[6][i]);
+            coeffs[4][i] = h
+                * (D1 * k[0][i]
+                    + D3 * k[2][i]
+                    + D4 * k[3][i]
+                    + D5 * k[4][i]
+                    + D6 * k[5][i]
+                    + D7 * k[6][i]);
         }
         DenseStep { t0, t1, y1, coeffs }
     }

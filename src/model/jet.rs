@@ -12,7 +12,11 @@ pub struct Jet {
 }
 
 impl Jet {
-    pub const ZERO: Jet = Jet { v: 0.0, d: 0.0, dd: 0.0 };
+    pub const ZERO: Jet = Jet {
+        v: 0.0,
+        d: 0.0,
+        dd: 0.0,
+    };
 
     pub const fn new(v: f64, d: f64, dd: f64) -> Self {
         Jet { v, d, dd }
@@ -132,8 +136,18 @@ mod tests {
         let (a, b, c) = (f(poly(t - h)).v, f(poly(t)), f(poly(t + h)).v);
         let d_fd = (c - a) / (2.0 * h);
         let dd_fd = (c - 2.0 * b.v + a) / (h * h);
-        assert!((b.d - d_fd).abs() < 1e-6 * (1.0 + d_fd.abs()), "d {} vs {}", b.d, d_fd);
-        assert!((b.dd - dd_fd).abs() < 1e-3 * (1.0 + dd_fd.abs()), "dd {} vs {}", b.dd, dd_fd);
+        assert!(
+            (b.d - d_fd).abs() < 1e-6 * (1.0 + d_fd.abs()),
+            "d {} vs {}",
+            b.d,
+            d_fd
+        );
+        assert!(
+            (b.dd - dd_fd).abs() < 1e-3 * (1.0 + dd_fd.abs()),
+            "dd {} vs {}",
+            b.dd,
+            dd_fd
+        );
     }
 
     #[test]

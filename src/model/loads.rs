@@ -35,7 +35,10 @@ pub fn sweep_from_tail(
 
 /// P_act = integral C dkappa/dt dX, with C at a midpoint the mean of its nodes, W.
 pub fn actuation_power(geom: &Geometry, bending: &[f64], kappa_rate: impl Fn(usize) -> f64) -> f64 {
-    (0..geom.cells).map(|i| 0.5 * (bending[i] + bending[i + 1]) * kappa_rate(i)).sum::<f64>() * geom.h
+    (0..geom.cells)
+        .map(|i| 0.5 * (bending[i] + bending[i + 1]) * kappa_rate(i))
+        .sum::<f64>()
+        * geom.h
 }
 
 /// C at abscissa x (m) by linear interpolation between nodes, N m.

@@ -52,7 +52,10 @@ pub struct FluidParams {
 
 impl Default for FluidParams {
     fn default() -> Self {
-        FluidParams { density: 1000.0, kinematic_viscosity: 1e-6 }
+        FluidParams {
+            density: 1000.0,
+            kinematic_viscosity: 1e-6,
+        }
     }
 }
 
@@ -132,7 +135,10 @@ pub struct GaitParams {
 
 impl Default for GaitParams {
     fn default() -> Self {
-        GaitParams { law: GaitLaw::LateralDeflection, time_constant: 0.1 }
+        GaitParams {
+            law: GaitLaw::LateralDeflection,
+            time_constant: 0.1,
+        }
     }
 }
 
@@ -150,7 +156,12 @@ pub struct SolverParams {
 
 impl Default for SolverParams {
     fn default() -> Self {
-        SolverParams { cells: 100, rel_tol: 1e-6, abs_tol: 1e-9, max_step: 0.05 }
+        SolverParams {
+            cells: 100,
+            rel_tol: 1e-6,
+            abs_tol: 1e-9,
+            max_step: 0.05,
+        }
     }
 }
 
@@ -190,11 +201,20 @@ pub struct Tunables {
 /// Smallest and largest number of cells accepted.
 pub const CELLS_RANGE: (usize, usize) = (8, 4000);
 
-fn require(name: &'static str, value: f64, ok: bool, reason: &'static str) -> Result<(), ModelError> {
+fn require(
+    name: &'static str,
+    value: f64,
+    ok: bool,
+    reason: &'static str,
+) -> Result<(), ModelError> {
     if value.is_finite() && ok {
         Ok(())
     } else {
-        Err(ModelError::InvalidParameter { name, value, reason })
+        Err(ModelError::InvalidParameter {
+            name,
+            value,
+            reason,
+        })
     }
 }
 
@@ -220,7 +240,11 @@ impl Tunables {
 
 impl Params {
     pub fn tunables(&self) -> Tunables {
-        Tunables { cd2: self.hydro.cd2, cp: self.hydro.cp, time_constant: self.gait.time_constant }
+        Tunables {
+            cd2: self.hydro.cd2,
+            cp: self.hydro.cp,
+            time_constant: self.gait.time_constant,
+        }
     }
 
     pub fn set_tunables(&mut self, t: Tunables) {
@@ -261,8 +285,18 @@ impl Params {
             (CELLS_RANGE.0..=CELLS_RANGE.1).contains(&s.cells),
             "must be between 8 and 4000",
         )?;
-        require("solver.rel_tol", s.rel_tol, s.rel_tol > 0.0 && s.rel_tol < 1.0, "must lie in (0, 1)")?;
-        require("solver.abs_tol", s.abs_tol, s.abs_tol > 0.0 && s.abs_tol < 1.0, "must lie in (0, 1)")?;
+        require(
+            "solver.rel_tol",
+            s.rel_tol,
+            s.rel_tol > 0.0 && s.rel_tol < 1.0,
+            "must lie in (0, 1)",
+        )?;
+        require(
+            "solver.abs_tol",
+            s.abs_tol,
+            s.abs_tol > 0.0 && s.abs_tol < 1.0,
+            "must lie in (0, 1)",
+        )?;
         positive("solver.max_step", s.max_step)?;
         finite("initial.x", self.initial.x)?;
         finite("initial.y", self.initial.y)?;
@@ -306,7 +340,12 @@ impl Default for GaitInputs {
 impl GaitInputs {
     /// All inputs off: the body stays straight.
     pub fn at_rest() -> Self {
-        GaitInputs { amplitude: 0.0, curvature_amplitude: 0.0, turn_curvature: 0.0, ..Self::default() }
+        GaitInputs {
+            amplitude: 0.0,
+            curvature_amplitude: 0.0,
+            turn_curvature: 0.0,
+            ..Self::default()
+        }
     }
 
     /// The values as an array in filter order: A, K0, alpha, lambda, f, K_turn.
@@ -332,7 +371,11 @@ impl GaitInputs {
         ];
         for (name, value) in named {
             if !value.is_finite() {
-                return Err(ModelError::InvalidInput { name, value, reason: "must be finite" });
+                return Err(ModelError::InvalidInput {
+                    name,
+                    value,
+                    reason: "must be finite",
+                });
             }
         }
         if self.wavelength <= 0.0 {
@@ -359,11 +402,29 @@ mod tests {
         assert!(e.contains("body.head_length") && e.contains('2'), "{e}");
         let mut p = Params::default();
         p.solver.cells = 3;
-        assert!(p.validate().unwrap_err().to_string().contains("solver.cells"));
+        assert!(
+            p.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("solver.cells")
+        );
         let mut p = Params::default();
         p.fluid.density = f64::NAN;
-        assert!(p.validate().unwrap_err().to_string().contains("fluid.density"));
-        let g = GaitInputs { wavelength: 0.0, ..GaitInputs::default() };
-        assert!(g.validate().unwrap_err().to_string().contains("gait.wavelength"));
+        assert!(
+            p.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("fluid.density")
+        );
+        let g = GaitInputs {
+            wavelength: 0.0,
+            ..GaitInputs::default()
+        };
+        assert!(
+            g.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("gait.wavelength")
+        );
     }
 }

@@ -32,7 +32,10 @@ impl OdeSystem for HeldInputs<'_> {
 impl HeldInputs<'_> {
     fn tail_position(&mut self, y: &State) -> Vec2 {
         let head = self.dynamics.kinematics(y, &self.targets);
-        add(head.r0, self.dynamics.work.nodes[self.dynamics.geom.cells].d)
+        add(
+            head.r0,
+            self.dynamics.work.nodes[self.dynamics.geom.cells].d,
+        )
     }
 }
 
@@ -88,7 +91,11 @@ impl Swimmer {
         let y = initial_state(&params, &inputs);
         let mut dynamics = Dynamics::new(&params);
         let targets = inputs.to_array();
-        let tail = HeldInputs { dynamics: &mut dynamics, targets }.tail_position(&y);
+        let tail = HeldInputs {
+            dynamics: &mut dynamics,
+            targets,
+        }
+        .tail_position(&y);
         let s = &params.solver;
         let mut swimmer = Swimmer {
             integrator: Dopri5::new(s.rel_tol, s.abs_tol, s.max_step),
@@ -151,19 +158,28 @@ impl Swimmer {
     /// the last accepted internal step, whose time the error reports.
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), ModelError> {
         if !t_end.is_finite() {
-            return Err(ModelError::InvalidInput { name: "time", value: t_end, reason: "must be finite" });
+            return Err(ModelError::InvalidInput {
+                name: "time",
+                value: t_end,
+                reason: "must be finite",
+            });
         }
-        let mut sys = HeldInputs { dynamics: &mut self.dynamics, targets: self.inputs.to_array() };
+        let mut sys = HeldInputs {
+            dynamics: &mut self.dynamics,
+            targets: self.inputs.to_array(),
+        };
         let tracker = &mut self.tracker;
         let mut phase0 = self.y[state::PHASE];
-        let result = self.integrator.advance(&mut sys, &mut self.time, &mut self.y, t_end, |sys, step| {
-            for crossing in CycleTracker::crossings(step, phase0) {
-                let tail = sys.tail_position(&crossing.state);
-                let (geom, resistance) = (&sys.dynamics.geom, &sys.dynamics.resistance);
-                tracker.record(&crossing, tail, |v| resistance.towed_drag(geom, v));
-            }
-            phase0 = step.y1[state::PHASE];
-        });
+        let result =
+            self.integrator
+                .advance(&mut sys, &mut self.time, &mut self.y, t_end, |sys, step| {
+                    for crossing in CycleTracker::crossings(step, phase0) {
+                        let tail = sys.tail_position(&crossing.state);
+                        let (geom, resistance) = (&sys.dynamics.geom, &sys.dynamics.resistance);
+                        tracker.record(&crossing, tail, |v| resistance.towed_drag(geom, v));
+                    }
+                    phase0 = step.y1[state::PHASE];
+                });
         self.refresh();
         result
     }
@@ -188,7 +204,9 @@ impl Swimmer {
 
     /// F_r(v): drag of the straight body towed at v m/s (spec section 8), N.
     pub fn towed_drag(&self, speed: f64) -> f64 {
-        self.dynamics.resistance.towed_drag(&self.dynamics.geom, speed)
+        self.dynamics
+            .resistance
+            .towed_drag(&self.dynamics.geom, speed)
     }
 
     /// Body mass, kg.
@@ -208,13 +226,21 @@ impl Swimmer {
 
     /// Bending moment C (N m) at each abscissa of `stations` (m from the nose).
     pub fn bending_moments(&self, stations: &[f64]) -> Vec<f64> {
-        stations.iter().map(|&x| loads::bending_at(&self.dynamics.geom, &self.dynamics.work.bending, x)).collect()
+        stations
+            .iter()
+            .map(|&x| loads::bending_at(&self.dynamics.geom, &self.dynamics.work.bending, x))
+            .collect()
     }
 
     /// Backbone node positions in the world frame, nose first, m.
     pub fn backbone(&self) -> Vec<Vec2> {
         let r0 = self.diagnostics.head.r0;
-        self.dynamics.work.nodes.iter().map(|n| add(r0, n.d)).collect()
+        self.dynamics
+            .work
+            .nodes
+            .iter()
+            .map(|n| add(r0, n.d))
+            .collect()
     }
 
     /// The body's planform outline (left edge nose to tail, then right edge back), m.
@@ -222,14 +248,19 @@ impl Swimmer {
         let nodes = self.backbone();
         let h = self.dynamics.geom.h;
         let normal = |i: usize| {
-            let (a, b) = (nodes[i.saturating_sub(1)], nodes[(i + 1).min(nodes.len() - 1)]);
+            let (a, b) = (
+                nodes[i.saturating_sub(1)],
+                nodes[(i + 1).min(nodes.len() - 1)],
+            );
             let t = [b[0] - a[0], b[1] - a[1]];
             let n = (t[0] * t[0] + t[1] * t[1]).sqrt().max(1e-300);
             perp([t[0] / n, t[1] / n])
         };
         let width = |i: usize| half_axes(&self.params.body, i as f64 * h).0;
         let left = (0..nodes.len()).map(|i| add(nodes[i], scale(normal(i), width(i))));
-        let right: Vec<Vec2> = (0..nodes.len()).map(|i| add(nodes[i], scale(normal(i), -width(i)))).collect();
+        let right: Vec<Vec2> = (0..nodes.len())
+            .map(|i| add(nodes[i], scale(normal(i), -width(i))))
+            .collect();
         left.chain(right.into_iter().rev()).collect()
     }
 
@@ -256,10 +287,17 @@ impl Swimmer {
     pub fn restore(&mut self, snapshot: &Snapshot) -> Result<(), ModelError> {
         let incompatible = |reason: String| Err(ModelError::IncompatibleSnapshot { reason });
         if snapshot.version != SNAPSHOT_VERSION {
-            return incompatible(format!("version {} (expected {SNAPSHOT_VERSION})", snapshot.version));
+            return incompatible(format!(
+                "version {} (expected {SNAPSHOT_VERSION})",
+                snapshot.version
+            ));
         }
         if snapshot.state.len() != state::LEN {
-            return incompatible(format!("{} state values (expected {})", snapshot.state.len(), state::LEN));
+            return incompatible(format!(
+                "{} state values (expected {})",
+                snapshot.state.len(),
+                state::LEN
+            ));
         }
         if !snapshot.time.is_finite() || snapshot.state.iter().any(|v| !v.is_finite()) {
             return incompatible("non-finite values".into());
@@ -312,7 +350,11 @@ impl Swimmer {
         let nose_dir = [-head.theta0.cos(), -head.theta0.sin()];
         let cycle = self.tracker.last().copied().unwrap_or_default();
         let bending = std::array::from_fn(|i| {
-            loads::bending_at(g, &w.bending, (i + 1) as f64 * g.length / (BENDING_STATIONS + 1) as f64)
+            loads::bending_at(
+                g,
+                &w.bending,
+                (i + 1) as f64 * g.length / (BENDING_STATIONS + 1) as f64,
+            )
         });
         Outputs {
             time: self.time,

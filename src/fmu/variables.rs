@@ -1,0 +1,491 @@
+//! The variable table of fmu-interface.md. Value references are unique across
+//! all types. Accessors read and write the model's plain structs, so the table
+//! is the only place that connects an FMI name to a model field.
+use sha2::{Digest, Sha256};
+use std::sync::OnceLock;
+
+use crate::model::outputs::Outputs;
+use crate::model::params::{GaitInputs, GaitLaw, Params};
+
+pub const MODEL_IDENTIFIER: &str = "EelSwimmer";
+pub const MODEL_NAME: &str = "EelSwimmer";
+/// DefaultExperiment: start, stop and step size, s.
+pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 20.0, 0.01);
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Variability {
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+/// How a variable is read and written. Parameters and inputs carry a setter;
+/// values are passed as f64 whatever the FMI type (integers and booleans are exact in f64).
+#[derive(Clone, Copy)]
+pub enum Access {
+    Parameter {
+        get: fn(&Params) -> f64,
+        set: fn(&mut Params, f64),
+    },
+    Input {
+        get: fn(&GaitInputs) -> f64,
+        set: fn(&mut GaitInputs, f64),
+    },
+    Output {
+        get: fn(&Outputs) -> f64,
+    },
+}
+
+/// One row of the table.
+#[derive(Clone, Copy)]
+pub struct Variable {
+    pub name: &'static str,
+    pub value_reference: u32,
+    pub var_type: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// Start value (parameters and inputs); outputs have none (initial = calculated).
+    pub start: Option<f64>,
+    pub unit: Option<&'static str>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub description: &'static str,
+    pub access: Access,
+}
+
+impl std::fmt::Debug for Variable {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Variable")
+            .field("name", &self.name)
+            .field("value_reference", &self.value_reference)
+            .field("var_type", &self.var_type)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Variable {
+    /// Whether `value` lies within the declared min/max (and is finite).
+    pub fn in_range(&self, value: f64) -> bool {
+        value.is_finite()
+            && self.min.is_none_or(|m| value >= m)
+            && self.max.is_none_or(|m| value <= m)
+    }
+}
+
+/// A unit with its SI base-unit exponents (kg, m, s, A, K, mol, cd, rad).
+#[derive(Clone, Copy, Debug)]
+pub struct Unit {
+    pub name: &'static str,
+    pub kg: i32,
+    pub m: i32,
+    pub s: i32,
+    pub rad: i32,
+}
+
+pub const UNITS: &[Unit] = &[
+    Unit {
+        name: "1",
+        kg: 0,
+        m: 0,
+        s: 0,
+        rad: 0,
+    },
+    Unit {
+        name: "m",
+        kg: 0,
+        m: 1,
+        s: 0,
+        rad: 0,
+    },
+    Unit {
+        name: "s",
+        kg: 0,
+        m: 0,
+        s: 1,
+        rad: 0,
+    },
+    Unit {
+        name: "1/m",
+        kg: 0,
+        m: -1,
+        s: 0,
+        rad: 0,
+    },
+    Unit {
+        name: "Hz",
+        kg: 0,
+        m: 0,
+        s: -1,
+        rad: 0,
+    },
+    Unit {
+        name: "rad",
+        kg: 0,
+        m: 0,
+        s: 0,
+        rad: 1,
+    },
+    Unit {
+        name: "rad/s",
+        kg: 0,
+        m: 0,
+        s: -1,
+        rad: 1,
+    },
+    Unit {
+        name: "m/s",
+        kg: 0,
+        m: 1,
+        s: -1,
+        rad: 0,
+    },
+    Unit {
+        name: "kg/m3",
+        kg: 1,
+        m: -3,
+        s: 0,
+        rad: 0,
+    },
+    Unit {
+        name: "m2/s",
+        kg: 0,
+        m: 2,
+        s: -1,
+        rad: 0,
+    },
+    Unit {
+        name: "W",
+        kg: 1,
+        m: 2,
+        s: -3,
+        rad: 0,
+    },
+    Unit {
+        name: "J",
+        kg: 1,
+        m: 2,
+        s: -2,
+        rad: 0,
+    },
+    Unit {
+        name: "N.m",
+        kg: 1,
+        m: 2,
+        s: -2,
+        rad: 0,
+    },
+];
+
+/// Log categories declared in the modelDescription and honoured by the logger.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logStatusWarning",
+        "Warnings: the run has left the envelope where results are trustworthy",
+    ),
+    (
+        "logStatusDiscard",
+        "Steps the integrator could not complete (fmi2Discard)",
+    ),
+    (
+        "logStatusError",
+        "Errors: illegal calls, bad values, failed steps",
+    ),
+    ("logStatusFatal", "Fatal errors: caught panics"),
+    ("logEvents", "Gait cycles completed"),
+    ("logCalls", "Every FMI function call"),
+];
+
+macro_rules! param {
+    ($name:literal, $vr:literal, $ty:ident, $var:ident, $unit:expr, $min:expr, $max:expr, $desc:literal, $p:ident => $field:expr) => {
+        Variable {
+            name: $name,
+            value_reference: $vr,
+            var_type: VarType::$ty,
+            causality: Causality::Parameter,
+            variability: Variability::$var,
+            start: None,
+            unit: $unit,
+            min: $min,
+            max: $max,
+            description: $desc,
+            access: Access::Parameter {
+                get: |$p: &Params| $field as f64,
+                set: |$p: &mut Params, v: f64| $field = v as _,
+            },
+        }
+    };
+}
+
+macro_rules! input {
+    ($name:literal, $vr:literal, $unit:literal, $min:expr, $max:expr, $desc:literal, $g:ident => $field:expr) => {
+        Variable {
+            name: $name,
+            value_reference: $vr,
+            var_type: VarType::Real,
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            start: None,
+            unit: Some($unit),
+            min: Some($min),
+            max: Some($max),
+            description: $desc,
+            access: Access::Input {
+                get: |$g: &GaitInputs| $field,
+                set: |$g: &mut GaitInputs, v: f64| $field = v,
+            },
+        }
+    };
+}
+
+macro_rules! output {
+    ($name:literal, $vr:literal, $ty:ident, $var:ident, $unit:expr, $desc:literal, $o:ident => $field:expr) => {
+        Variable {
+            name: $name,
+            value_reference: $vr,
+            var_type: VarType::$ty,
+            causality: Causality::Output,
+            variability: Variability::$var,
+            start: None,
+            unit: $unit,
+            min: None,
+            max: None,
+            description: $desc,
+            access: Access::Output {
+                get: |$o: &Outputs| $field as f64,
+            },
+        }
+    };
+}
+
+const POS: Option<f64> = Some(1e-9);
+const LEN_MAX: Option<f64> = Some(1e3);
+
+fn law_code(p: &Params) -> f64 {
+    p.gait.law.code() as f64
+}
+
+fn set_law(p: &mut Params, v: f64) {
+    // Range-checked by the caller against min/max 1..2 before this runs.
+    p.gait.law = if v == 2.0 {
+        GaitLaw::CurvatureWave
+    } else {
+        GaitLaw::LateralDeflection
+    };
+}
+
+fn tail_force(p: &Params) -> f64 {
+    if p.hydro.tail_force { 1.0 } else { 0.0 }
+}
+
+fn set_tail_force(p: &mut Params, v: f64) {
+    p.hydro.tail_force = v != 0.0;
+}
+
+/// The table itself: parameters, inputs, outputs.
+static TABLE: &[Variable] = &[
+    param!("body.length", 1, Real, Fixed, Some("m"), POS, LEN_MAX, "L: body length", p => p.body.length),
+    param!("body.head_length", 2, Real, Fixed, Some("m"), POS, LEN_MAX, "l_h: length of the half-ellipsoid head (< L)", p => p.body.head_length),
+    param!("body.head_half_width", 3, Real, Fixed, Some("m"), POS, LEN_MAX, "a_h: in-plane half-width at the end of the head", p => p.body.head_half_width),
+    param!("body.head_half_height", 4, Real, Fixed, Some("m"), POS, LEN_MAX, "b_h: vertical half-height at the end of the head", p => p.body.head_half_height),
+    param!("body.tail_half_width", 5, Real, Fixed, Some("m"), POS, LEN_MAX, "a_t: in-plane half-width at the tail tip", p => p.body.tail_half_width),
+    param!("body.tail_half_height", 6, Real, Fixed, Some("m"), POS, LEN_MAX, "b_t: vertical half-height at the tail tip", p => p.body.tail_half_height),
+    param!("body.density", 7, Real, Fixed, Some("kg/m3"), Some(1.0), Some(1e5), "rho_b: body density", p => p.body.density),
+    param!("fluid.density", 8, Real, Fixed, Some("kg/m3"), Some(1.0), Some(1e5), "rho: fluid density", p => p.fluid.density),
+    param!("fluid.kinematic_viscosity", 9, Real, Fixed, Some("m2/s"), Some(1e-9), Some(1.0), "nu: kinematic viscosity", p => p.fluid.kinematic_viscosity),
+    param!("hydro.cd2", 10, Real, Tunable, Some("1"), Some(0.0), Some(100.0), "C_d2: transverse drag coefficient", p => p.hydro.cd2),
+    param!("hydro.cp", 11, Real, Tunable, Some("1"), Some(0.0), Some(100.0), "C_p: nose pressure-drag coefficient", p => p.hydro.cp),
+    param!("hydro.k_axial", 12, Real, Fixed, Some("1"), Some(0.0), Some(10.0), "k: axial added-mass coefficient of the head", p => p.hydro.k_axial),
+    param!("hydro.re_transition", 13, Real, Fixed, Some("1"), Some(1.0), Some(1e12), "Re_tr: laminar/turbulent transition Reynolds number", p => p.hydro.re_transition),
+    param!("hydro.cf_laminar", 14, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Laminar friction law coefficient (Blasius 0.664); 0 switches it off", p => p.hydro.cf_laminar),
+    param!("hydro.cf_turbulent", 15, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Turbulent friction law coefficient (0.0592); 0 switches it off", p => p.hydro.cf_turbulent),
+    param!("gait.time_constant", 16, Real, Tunable, Some("s"), Some(1e-3), Some(100.0), "tau: time constant of the input filters", p => p.gait.time_constant),
+    param!("solver.rel_tol", 17, Real, Fixed, Some("1"), Some(1e-14), Some(0.1), "Relative tolerance of the integrator", p => p.solver.rel_tol),
+    param!("solver.abs_tol", 18, Real, Fixed, Some("1"), Some(1e-16), Some(0.1), "Absolute tolerance of the integrator", p => p.solver.abs_tol),
+    param!("solver.max_step", 19, Real, Fixed, Some("s"), Some(1e-6), Some(10.0), "Largest internal step", p => p.solver.max_step),
+    param!("initial.x", 20, Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose position x", p => p.initial.x),
+    param!("initial.y", 21, Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose position y", p => p.initial.y),
+    param!("initial.heading", 22, Real, Fixed, Some("rad"), Some(-1e3), Some(1e3), "Initial direction the nose points", p => p.initial.heading),
+    param!("initial.speed", 23, Real, Fixed, Some("m/s"), Some(-100.0), Some(100.0), "Initial forward speed, body straight", p => p.initial.speed),
+    Variable {
+        name: "gait.law",
+        value_reference: 24,
+        var_type: VarType::Integer,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        start: None,
+        unit: None,
+        min: Some(1.0),
+        max: Some(2.0),
+        description: "Curvature law: 1 lateral deflection (Tytell), 2 curvature wave",
+        access: Access::Parameter {
+            get: law_code,
+            set: set_law,
+        },
+    },
+    param!("solver.cells", 25, Integer, Fixed, None, Some(8.0), Some(4000.0), "N: number of cells along the body", p => p.solver.cells),
+    Variable {
+        name: "hydro.tail_force",
+        value_reference: 26,
+        var_type: VarType::Boolean,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        start: None,
+        unit: None,
+        min: None,
+        max: None,
+        description: "Lighthill tail force F_rT on/off",
+        access: Access::Parameter {
+            get: tail_force,
+            set: set_tail_force,
+        },
+    },
+    input!("gait.amplitude", 100, "m", -0.5, 0.5, "A: lateral-deflection amplitude (law 1)", g => g.amplitude),
+    input!("gait.curvature_amplitude", 101, "1/m", -50.0, 50.0, "K0: curvature amplitude (law 2)", g => g.curvature_amplitude),
+    input!("gait.alpha", 102, "1", -10.0, 10.0, "alpha: envelope growth towards the tail (both laws)", g => g.alpha),
+    input!("gait.wavelength", 103, "m", 0.01, 100.0, "lambda: wavelength (both laws)", g => g.wavelength),
+    input!("gait.frequency", 104, "Hz", -10.0, 10.0, "f = 1/T; negative: the wave travels head-wards; 0: the shape freezes", g => g.frequency),
+    input!("gait.turn_curvature", 105, "1/m", -20.0, 20.0, "K_turn: uniform curvature added to the wave (both laws)", g => g.turn_curvature),
+    output!("head.x", 200, Real, Continuous, Some("m"), "Nose position x", o => o.head_x),
+    output!("head.y", 201, Real, Continuous, Some("m"), "Nose position y", o => o.head_y),
+    output!("head.heading", 202, Real, Continuous, Some("rad"), "Nose direction, unwrapped", o => o.heading),
+    output!("head.vx", 203, Real, Continuous, Some("m/s"), "Nose velocity x, world frame", o => o.head_vx),
+    output!("head.vy", 204, Real, Continuous, Some("m/s"), "Nose velocity y, world frame", o => o.head_vy),
+    output!("head.forward_speed", 205, Real, Continuous, Some("m/s"), "Nose velocity along the nose direction", o => o.forward_speed),
+    output!("head.lateral_speed", 206, Real, Continuous, Some("m/s"), "Nose velocity across the nose direction, positive to the nose's left", o => o.lateral_speed),
+    output!("head.yaw_rate", 207, Real, Continuous, Some("rad/s"), "Rate of the heading", o => o.yaw_rate),
+    output!("tail.x", 208, Real, Continuous, Some("m"), "Tail tip position x", o => o.tail_x),
+    output!("tail.y", 209, Real, Continuous, Some("m"), "Tail tip position y", o => o.tail_y),
+    output!("com.x", 210, Real, Continuous, Some("m"), "Centre of mass x", o => o.com_x),
+    output!("com.y", 211, Real, Continuous, Some("m"), "Centre of mass y", o => o.com_y),
+    output!("power.fluid", 212, Real, Continuous, Some("W"), "P_f: power transferred to the fluid", o => o.power_fluid),
+    output!("power.actuation", 213, Real, Continuous, Some("W"), "P_act: power delivered by the actuators", o => o.power_actuation),
+    output!("energy.fluid", 214, Real, Continuous, Some("J"), "Time integral of P_f since initialisation", o => o.energy_fluid),
+    output!("energy.actuation", 215, Real, Continuous, Some("J"), "Time integral of P_act since initialisation", o => o.energy_actuation),
+    output!("cycle.count", 216, Integer, Discrete, None, "Completed gait cycles", o => o.cycle_count),
+    output!("cycle.mean_speed", 217, Real, Discrete, Some("m/s"), "Mean speed over the last completed cycle (0 before)", o => o.cycle_mean_speed),
+    output!("cycle.mean_power", 218, Real, Discrete, Some("W"), "Mean fluid power over the last completed cycle (0 before)", o => o.cycle_mean_power),
+    output!("cycle.efficiency", 219, Real, Discrete, Some("1"), "eta_f over the last completed cycle (0 before)", o => o.cycle_efficiency),
+    output!("cycle.strouhal", 220, Real, Discrete, Some("1"), "Strouhal number over the last completed cycle (0 before)", o => o.cycle_strouhal),
+    output!("torque.bending[1]", 221, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.1 L", o => o.bending[0]),
+    output!("torque.bending[2]", 222, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.2 L", o => o.bending[1]),
+    output!("torque.bending[3]", 223, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.3 L", o => o.bending[2]),
+    output!("torque.bending[4]", 224, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.4 L", o => o.bending[3]),
+    output!("torque.bending[5]", 225, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.5 L", o => o.bending[4]),
+    output!("torque.bending[6]", 226, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.6 L", o => o.bending[5]),
+    output!("torque.bending[7]", 227, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.7 L", o => o.bending[6]),
+    output!("torque.bending[8]", 228, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.8 L", o => o.bending[7]),
+    output!("torque.bending[9]", 229, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.9 L", o => o.bending[8]),
+];
+
+/// Every variable, in table order.
+pub fn variables() -> &'static [Variable] {
+    TABLE
+}
+
+/// The start value of a variable: the model's default parameters and inputs.
+pub fn start_value(v: &Variable) -> Option<f64> {
+    match v.access {
+        Access::Parameter { get, .. } => Some(get(&Params::default())),
+        Access::Input { get, .. } => Some(get(&GaitInputs::default())),
+        Access::Output { .. } => v.start,
+    }
+}
+
+/// The row of a value reference of a given type.
+pub fn find(var_type: VarType, value_reference: u32) -> Option<&'static Variable> {
+    TABLE
+        .iter()
+        .find(|v| v.var_type == var_type && v.value_reference == value_reference)
+}
+
+/// A GUID derived from the content of the table (change the interface, the GUID changes).
+pub fn guid() -> &'static str {
+    static GUID: OnceLock<String> = OnceLock::new();
+    GUID.get_or_init(|| {
+        let mut hash = Sha256::new();
+        hash.update(MODEL_IDENTIFIER.as_bytes());
+        for v in TABLE {
+            let row = format!(
+                "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{}\n",
+                v.name,
+                v.value_reference,
+                v.var_type,
+                v.causality,
+                v.variability,
+                start_value(v).map(f64::to_bits),
+                v.unit,
+                v.min.map(f64::to_bits),
+                v.max.map(f64::to_bits),
+                v.description
+            );
+            hash.update(row.as_bytes());
+        }
+        let d = hash.finalize();
+        let h =
+            |r: std::ops::Range<usize>| d[r].iter().map(|b| format!("{b:02x}")).collect::<String>();
+        format!(
+            "{{{}-{}-{}-{}-{}}}",
+            h(0..4),
+            h(4..6),
+            h(6..8),
+            h(8..10),
+            h(10..16)
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashSet;
+
+    #[test]
+    fn names_and_value_references_are_unique() {
+        let names: HashSet<_> = TABLE.iter().map(|v| v.name).collect();
+        let vrs: HashSet<_> = TABLE.iter().map(|v| v.value_reference).collect();
+        assert_eq!(names.len(), TABLE.len());
+        assert_eq!(vrs.len(), TABLE.len());
+    }
+
+    #[test]
+    fn start_values_lie_within_bounds_and_accessors_round_trip() {
+        for v in TABLE {
+            if let Some(s) = start_value(v) {
+                assert!(
+                    v.var_type == VarType::Boolean || v.in_range(s),
+                    "{} start {s}",
+                    v.name
+                );
+            }
+            if let Access::Parameter { get, set } = v.access {
+                let mut p = Params::default();
+                let x = get(&p);
+                set(&mut p, x);
+                assert_eq!(p, Params::default(), "{}", v.name);
+            }
+        }
+        let f = TABLE.iter().find(|v| v.name == "gait.frequency").unwrap();
+        assert_eq!(start_value(f), Some(1.0 / 0.75));
+    }
+
+    #[test]
+    fn guid_is_stable_and_braced() {
+        assert_eq!(guid(), guid());
+        assert_eq!(guid().len(), 38);
+    }
+}
