@@ -1,0 +1,2 @@
+//! The `eel` command line.
+fn main() {}

@@ -1,0 +1,2 @@
+//! Builds target/fmu/EelSwimmer.fmu.
+fn main() {}

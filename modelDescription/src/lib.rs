@@ -1,0 +1,1 @@
+//! modelDescription.xml: generated from `eelswimmer::fmu::variables`, and read back.
