@@ -156,9 +156,7 @@ impl Dynamics {
     pub fn kinematics(&mut self, y: &State, targets: &[f64; N_FILTERS]) -> HeadState {
         let gait = self.gait_jets(y, targets);
         let shape = &mut self.work.shape;
-        for (k, &x) in shape.kappa.iter_mut().zip(&self.geom.x_mid) {
-            *k = gait.curvature(x);
-        }
+        gait.curvature_along(self.geom.x_mid[0], self.geom.h, &mut shape.kappa);
         shape.integrate(&self.geom);
         let head = Self::head_state(y);
         world_kinematics(
@@ -248,9 +246,9 @@ impl Dynamics {
         tail: Vec2,
     ) -> (Matrix3<f64>, Vector3<f64>) {
         let g = &self.geom;
-        let h = g.h;
-        let mut m = Matrix3::zeros();
-        let mut b = Vector3::zeros();
+        // Upper triangle of M and b, accumulated in scalars so the loop stays in registers.
+        let (mut m00, mut m01, mut m11, mut m02, mut m12, mut m22) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let (mut b0, mut b1, mut b2) = (0.0, 0.0, 0.0);
         for i in 0..g.cells {
             let k = &self.work.cells[i];
             let (mu, ma2, j) = (g.mu[i], g.ma2[i], g.j[i]);
@@ -264,29 +262,22 @@ impl Dynamics {
             let t2 = perp(k.t1);
             let d = k.point.d;
             let n = perp(d);
-            // Effective mass tensor mu I + m_a2 t2 t2^T applied to n and to c.
+            // The effective mass tensor mu I + m_a2 t2 t2^T applied to n and to c.
             let mass_times = |v: Vec2| add(scale(v, mu), scale(t2, ma2 * dot(t2, v)));
             let mn = mass_times(n);
             let mc = mass_times(k.point.acc_free);
-            m[(0, 0)] += h * (mu + ma2 * t2[0] * t2[0]);
-            m[(0, 1)] += h * ma2 * t2[0] * t2[1];
-            m[(1, 1)] += h * (mu + ma2 * t2[1] * t2[1]);
-            m[(0, 2)] += h * mn[0];
-            m[(1, 2)] += h * mn[1];
-            m[(2, 2)] += h * (dot(n, mn) + j);
-            b[0] += h * (f_free[0] - mc[0]);
-            b[1] += h * (f_free[1] - mc[1]);
-            b[2] += h * (cross(d, f_free) + tau - cross(d, mc) - j * k.phi_dd);
+            m00 += mu + ma2 * t2[0] * t2[0];
+            m01 += ma2 * t2[0] * t2[1];
+            m11 += mu + ma2 * t2[1] * t2[1];
+            m02 += mn[0];
+            m12 += mn[1];
+            m22 += dot(n, mn) + j;
+            b0 += f_free[0] - mc[0];
+            b1 += f_free[1] - mc[1];
+            b2 += cross(d, f_free) + tau - cross(d, mc) - j * k.phi_dd;
         }
         // Head axial added mass M_a1 t1(0) t1(0)^T and the rest of F_rH, nose drag, tail force.
-        let ma1 = g.ma1_head;
-        let t1 = nose.t1;
-        m[(0, 0)] += ma1 * t1[0] * t1[0];
-        m[(0, 1)] += ma1 * t1[0] * t1[1];
-        m[(1, 1)] += ma1 * t1[1] * t1[1];
-        m[(1, 0)] = m[(0, 1)];
-        m[(2, 0)] = m[(0, 2)];
-        m[(2, 1)] = m[(1, 2)];
+        let (h, ma1, t1) = (g.h, g.ma1_head, nose.t1);
         let point = add(
             add(
                 self.resistance.nose_drag(g, nose.v1, t1),
@@ -294,9 +285,24 @@ impl Dynamics {
             ),
             tail,
         );
-        b[0] += point[0];
-        b[1] += point[1];
-        b[2] += cross(self.work.nodes[g.cells].d, tail);
+        let m01 = h * m01 + ma1 * t1[0] * t1[1];
+        let (m02, m12) = (h * m02, h * m12);
+        let m = Matrix3::new(
+            h * m00 + ma1 * t1[0] * t1[0],
+            m01,
+            m02,
+            m01,
+            h * m11 + ma1 * t1[1] * t1[1],
+            m12,
+            m02,
+            m12,
+            h * m22,
+        );
+        let b = Vector3::new(
+            h * b0 + point[0],
+            h * b1 + point[1],
+            h * b2 + cross(self.work.nodes[g.cells].d, tail),
+        );
         (m, b)
     }
 

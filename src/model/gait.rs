@@ -105,6 +105,30 @@ impl GaitJets {
         self.amplitude * envelope * wave + self.turn
     }
 
+    /// kappa at the evenly spaced abscissae x0, x0 + h, ... (one per element of `out`).
+    ///
+    /// Same law as [`Self::curvature`], but the envelope and the wave advance from one
+    /// abscissa to the next by exact multiplicative recurrences (exp(a(x+h)) = exp(ax) exp(ah),
+    /// and the angle-addition formulas), so the whole body costs two transcendental jets
+    /// instead of two per cell; the recurrences drift by about one ulp per cell.
+    pub fn curvature_along(&self, x0: f64, h: f64, out: &mut [Jet]) {
+        let mut envelope = (self.alpha_per_length * x0 - self.alpha).exp();
+        let envelope_step = (self.alpha_per_length * h).exp();
+        let (mut s, mut c) = (self.wavenumber * x0 - self.phase).sin_cos();
+        let (sh, ch) = (self.wavenumber * h).sin_cos();
+        let scaled = match self.law {
+            GaitLaw::LateralDeflection => {
+                [self.amplitude * self.c_sin, self.amplitude * self.c_cos]
+            }
+            GaitLaw::CurvatureWave => [self.amplitude, Jet::ZERO],
+        };
+        for k in out.iter_mut() {
+            *k = envelope * (scaled[0] * s + scaled[1] * c) + self.turn;
+            envelope = envelope * envelope_step;
+            (s, c) = (s * ch + c * sh, c * ch - s * sh);
+        }
+    }
+
     /// Lateral deflection y(X, t) of law 1 (m), for comparison with the imposed shape.
     pub fn deflection(&self, x: f64) -> f64 {
         let envelope = (self.alpha_per_length.v * x - self.alpha.v).exp();
@@ -133,6 +157,28 @@ mod tests {
             let fd = (g.deflection(x + h) - 2.0 * g.deflection(x) + g.deflection(x - h)) / (h * h);
             let k = g.curvature(x).v;
             assert!((k - fd).abs() < 1e-5 * (1.0 + k.abs()), "{k} vs {fd}");
+        }
+    }
+
+    #[test]
+    fn recurrence_along_the_body_matches_direct_evaluation() {
+        let values = [0.08, 2.0, 3.0, 0.7, 1.3, 0.2];
+        let rates = [0.1, -0.2, 0.3, 0.05, 0.4, -0.1];
+        for law in [GaitLaw::LateralDeflection, GaitLaw::CurvatureWave] {
+            let g = GaitJets::new(law, 1.0, &values, &rates, &[0.0; 6], 0.1, 0.9);
+            let n = 4000;
+            let h = 1.0 / n as f64;
+            let mut along = vec![Jet::ZERO; n];
+            g.curvature_along(0.5 * h, h, &mut along);
+            for (i, k) in along.iter().enumerate() {
+                let direct = g.curvature((i as f64 + 0.5) * h);
+                for (a, b) in [(k.v, direct.v), (k.d, direct.d), (k.dd, direct.dd)] {
+                    assert!(
+                        (a - b).abs() < 1e-11 * (1.0 + b.abs()),
+                        "{law:?} cell {i}: {a} vs {b}"
+                    );
+                }
+            }
         }
     }
 

@@ -140,12 +140,14 @@ impl Dopri5 {
     }
 
     /// Integrates from *t to t_end, calling `on_step` after every accepted step.
+    /// `derivative` must be f(*t, *y) (the caller usually has it already).
     /// On error, *t and *y hold the last accepted step.
     pub fn advance<S: OdeSystem>(
         &mut self,
         sys: &mut S,
         t: &mut f64,
         y: &mut State,
+        derivative: &State,
         t_end: f64,
         mut on_step: impl FnMut(&mut S, &DenseStep),
     ) -> Result<(), ModelError> {
@@ -160,9 +162,7 @@ impl Dopri5 {
             return Ok(());
         }
         let step_limit = 100_000 + (10.0 * span / self.max_step).min(1e8) as usize;
-        let mut k1 = [0.0; LEN];
-        sys.derivative(*t, y, &mut k1);
-        self.evaluations += 1;
+        let mut k1 = *derivative;
         let mut steps = 0usize;
         let mut h = self.next_step.min(self.max_step);
         let mut rejected_last = false;
@@ -293,5 +293,89 @@ impl DenseStep {
                     + D7 * k[6][i]);
         }
         DenseStep { t0, t1, y1, coeffs }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y_i' = -(i + 1) y_i + (a NaN beyond `poison_after`, to test failure).
+    struct Decay {
+        poison_after: f64,
+    }
+
+    impl OdeSystem for Decay {
+        fn derivative(&mut self, t: f64, y: &State, dy: &mut State) {
+            for (i, (d, v)) in dy.iter_mut().zip(y).enumerate() {
+                *d = -((i % 4) as f64 + 1.0) * v;
+            }
+            if t > self.poison_after {
+                dy[0] = f64::NAN;
+            }
+        }
+    }
+
+    #[test]
+    fn solves_linear_decay_to_tolerance_and_lands_exactly_on_the_end_time() {
+        let mut ode = Decay {
+            poison_after: f64::INFINITY,
+        };
+        let mut integ = Dopri5::new(1e-9, 1e-12, 0.5);
+        let (mut t, mut y) = (0.0, [1.0; LEN]);
+        let end = 1.2345678;
+        let mut worst_dense: f64 = 0.0;
+        let mut k1 = [0.0; LEN];
+        ode.derivative(t, &y, &mut k1);
+        integ
+            .advance(&mut ode, &mut t, &mut y, &k1, end, |_, step| {
+                let tm = 0.5 * (step.t0 + step.t1);
+                let exact = (-tm).exp();
+                worst_dense = worst_dense.max((step.component_at(0, tm) - exact).abs());
+            })
+            .unwrap();
+        assert_eq!(t, end);
+        for (i, yi) in y.iter().enumerate() {
+            let exact = (-((i % 4) as f64 + 1.0) * end).exp();
+            assert!(
+                (yi - exact).abs() < 1e-8 * exact.max(1e-3),
+                "{i}: {yi} vs {exact}"
+            );
+        }
+        // The continuous extension is 4th order: well inside 1e-7 at these steps.
+        assert!(worst_dense < 1e-7, "{worst_dense}");
+    }
+
+    #[test]
+    fn reports_a_non_finite_state_and_keeps_the_last_good_step() {
+        let mut ode = Decay { poison_after: 0.3 };
+        let mut integ = Dopri5::new(1e-6, 1e-9, 0.05);
+        let (mut t, mut y) = (0.0, [1.0; LEN]);
+        let mut k1 = [0.0; LEN];
+        ode.derivative(t, &y, &mut k1);
+        let err = integ
+            .advance(&mut ode, &mut t, &mut y, &k1, 1.0, |_, _| {})
+            .unwrap_err();
+        assert!(
+            matches!(err, ModelError::NonFiniteState { time } if time == t),
+            "{err:?}"
+        );
+        assert!(t > 0.2 && t <= 0.3, "{t}");
+        assert!(y.iter().all(|v| v.is_finite()));
+        assert!((y[0] - (-t).exp()).abs() < 1e-6);
+    }
+
+    #[test]
+    fn refuses_to_go_backwards() {
+        let mut ode = Decay {
+            poison_after: f64::INFINITY,
+        };
+        let mut integ = Dopri5::new(1e-6, 1e-9, 0.05);
+        let (mut t, mut y) = (1.0, [1.0; LEN]);
+        assert!(matches!(
+            integ.advance(&mut ode, &mut t, &mut y, &[0.0; LEN], 0.5, |_, _| {}),
+            Err(ModelError::TimeGoesBackwards { .. })
+        ));
+        assert_eq!((t, y), (1.0, [1.0; LEN]));
     }
 }

@@ -115,6 +115,8 @@ impl Add<f64> for Jet {
 
 impl Div for Jet {
     type Output = Jet;
+    // u / v = u * (1/v): the reciprocal carries the quotient rule.
+    #[allow(clippy::suspicious_arithmetic_impl)]
     #[inline]
     fn div(self, o: Jet) -> Jet {
         self * o.recip()

@@ -9,7 +9,7 @@ use super::dynamics::{Dynamics, Evaluation, State, state};
 use super::gait::{self, N_FILTERS};
 use super::geometry::half_axes;
 use super::integrator::{Dopri5, OdeSystem};
-use super::kinematics::{HeadState, Vec2, add, dot, perp, scale};
+use super::kinematics::{HeadState, Vec2, add, dot, perp, scale, tail_tangent};
 use super::loads;
 use super::outputs::{BENDING_STATIONS, Outputs};
 use super::params::{GaitInputs, Params, Tunables};
@@ -67,6 +67,10 @@ pub struct Diagnostics {
     pub bending_at_nose: f64,
     /// Head state.
     pub head: HeadState,
+    /// r'(L): velocity of the tail tip, m/s.
+    pub tail_velocity: Vec2,
+    /// t1(L): unit tangent at the tail tip.
+    pub tail_tangent: Vec2,
 }
 
 /// A self-propelled swimmer.
@@ -81,6 +85,8 @@ pub struct Swimmer {
     tracker: CycleTracker,
     outputs: Outputs,
     diagnostics: Diagnostics,
+    /// dy/dt at (time, y) with the current inputs: the next step's first stage.
+    derivative: State,
 }
 
 impl Swimmer {
@@ -107,6 +113,7 @@ impl Swimmer {
             y,
             outputs: Outputs::default(),
             diagnostics: Diagnostics::default(),
+            derivative: [0.0; state::LEN],
         };
         swimmer.refresh();
         Ok(swimmer)
@@ -170,16 +177,17 @@ impl Swimmer {
         };
         let tracker = &mut self.tracker;
         let mut phase0 = self.y[state::PHASE];
-        let result =
-            self.integrator
-                .advance(&mut sys, &mut self.time, &mut self.y, t_end, |sys, step| {
-                    for crossing in CycleTracker::crossings(step, phase0) {
-                        let tail = sys.tail_position(&crossing.state);
-                        let (geom, resistance) = (&sys.dynamics.geom, &sys.dynamics.resistance);
-                        tracker.record(&crossing, tail, |v| resistance.towed_drag(geom, v));
-                    }
-                    phase0 = step.y1[state::PHASE];
-                });
+        let (time, y, k1) = (&mut self.time, &mut self.y, &self.derivative);
+        let result = self
+            .integrator
+            .advance(&mut sys, time, y, k1, t_end, |sys, step| {
+                for crossing in CycleTracker::crossings(step, phase0) {
+                    let tail = sys.tail_position(&crossing.state);
+                    let (geom, resistance) = (&sys.dynamics.geom, &sys.dynamics.resistance);
+                    tracker.record(&crossing, tail, |v| resistance.towed_drag(geom, v));
+                }
+                phase0 = step.y1[state::PHASE];
+            });
         self.refresh();
         result
     }
@@ -325,8 +333,9 @@ impl Swimmer {
     /// Recomputes the outputs and diagnostics at the current state.
     fn refresh(&mut self) {
         let targets = self.inputs.to_array();
-        let mut dy = [0.0; state::LEN];
-        let evaluation = self.dynamics.evaluate(&self.y, &targets, &mut dy);
+        let evaluation = self
+            .dynamics
+            .evaluate(&self.y, &targets, &mut self.derivative);
         let head = Dynamics::head_state(&self.y);
         let (impulse, angular_impulse) = self.dynamics.impulse(&head);
         let w = &self.dynamics.work;
@@ -338,6 +347,8 @@ impl Swimmer {
             internal_force_at_nose: w.internal_force[0],
             bending_at_nose: w.bending[0],
             head,
+            tail_velocity: w.nodes[self.dynamics.geom.cells].vel,
+            tail_tangent: tail_tangent(&head, &w.shape),
         };
         self.outputs = self.compute_outputs(&head, &evaluation);
     }
