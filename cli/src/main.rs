@@ -1,2 +1,36 @@
-//! The `eel` command line.
-fn main() {}
+//! The `eel` command line: simulate the swimmer, optimise its gait.
+use clap::{Parser, Subcommand};
+
+mod optimize;
+mod plot;
+mod simulate;
+
+#[derive(Parser)]
+#[command(name = "eel", version, about = "The EelSwimmer model from the command line")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one swim and report its cycle metrics (optionally CSV and a plot).
+    Simulate(simulate::SimulateArgs),
+    /// Optimise the gait.
+    Optimize(optimize::OptimizeArgs),
+}
+
+fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate(args) => simulate::run(args),
+        Command::Optimize(args) => optimize::run(args),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

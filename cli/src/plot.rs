@@ -1,0 +1,1 @@
+//! Plots of swims (shared with `eel optimize`).
