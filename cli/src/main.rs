@@ -1,17 +1,24 @@
 //! The `eel` command line: simulate the swimmer, optimise its gait.
 use clap::{Parser, Subcommand};
 
+mod config;
 mod optimize;
 mod plot;
 mod simulate;
 
 #[derive(Parser)]
-#[command(name = "eel", version, about = "The EelSwimmer model from the command line")]
+#[command(
+    name = "eel",
+    version,
+    about = "The EelSwimmer model from the command line"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
 }
 
+// Parsed once per process, so the size of the largest variant costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand)]
 enum Command {
     /// Run one swim and report its cycle metrics (optionally CSV and a plot).

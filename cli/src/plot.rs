@@ -1,1 +1,282 @@
-//! Plots of swims (shared with `eel optimize`).
+//! Plots of swims, like the paper's figures 7 and 8: head and tail paths with
+//! body outlines at a few instants, on axes of equal scale (shared with `eel optimize`).
+//!
+//! SVG carries a title, axis labels and a legend. PNG has no text at all:
+//! plotters can only rasterise text through system fonts (its `ttf` feature,
+//! fontconfig) or a font file we would have to ship, and a fresh machine may have
+//! neither, so the PNG shows the same drawing with an unlabelled grid.
+use std::path::Path;
+
+use anyhow::{Result, anyhow, bail};
+use eelswimmer::Swimmer;
+use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+type Point = (f64, f64);
+
+/// What a plot shows, recorded during a run.
+#[derive(Clone, Debug, Default)]
+pub struct SwimTrace {
+    pub head: Vec<Point>,
+    pub tail: Vec<Point>,
+    /// (time, closed outline of the body), m.
+    pub outlines: Vec<(f64, Vec<Point>)>,
+}
+
+impl SwimTrace {
+    /// Appends the head and tail positions, and the outline if `keep_outline`.
+    pub fn record(&mut self, swimmer: &Swimmer, keep_outline: bool) {
+        let o = swimmer.outputs();
+        self.head.push((o.head_x, o.head_y));
+        self.tail.push((o.tail_x, o.tail_y));
+        if keep_outline {
+            let outline = swimmer.outline().into_iter().map(|p| (p[0], p[1]));
+            self.outlines.push((swimmer.time(), outline.collect()));
+        }
+    }
+
+    fn points(&self) -> impl Iterator<Item = Point> + '_ {
+        let outlines = self.outlines.iter().flat_map(|(_, o)| o.iter());
+        self.head.iter().chain(&self.tail).chain(outlines).copied()
+    }
+}
+
+/// Image width in pixels; the height follows the data's aspect ratio.
+const WIDTH: u32 = 1200;
+const MARGIN: u32 = 20;
+/// Space for tick labels (SVG only).
+const LABEL_AREA: u32 = 60;
+
+/// Draws `trace` to an .svg or .png file, chosen by the extension.
+pub fn plot_swim(path: &Path, title: &str, trace: &SwimTrace) -> Result<()> {
+    let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    let with_text = match extension.to_ascii_lowercase().as_str() {
+        "svg" => true,
+        "png" => false,
+        _ => bail!(
+            "--plot {}: the file name must end in .svg or .png",
+            path.display()
+        ),
+    };
+    let bounds = Bounds::of(trace.points()).ok_or_else(|| anyhow!("nothing to plot"))?;
+    let layout = Layout::new(bounds, with_text);
+    let size = (WIDTH, layout.height);
+    if with_text {
+        let root = SVGBackend::new(path, size).into_drawing_area();
+        draw(&root, &layout, title, trace)
+    } else {
+        let root = BitMapBackend::new(path, size).into_drawing_area();
+        draw(&root, &layout, title, trace)
+    }
+    .map_err(|e| anyhow!("cannot draw {}: {e}", path.display()))
+}
+
+/// The data's bounding box.
+#[derive(Clone, Copy, Debug)]
+struct Bounds {
+    x: (f64, f64),
+    y: (f64, f64),
+}
+
+impl Bounds {
+    fn of(points: impl Iterator<Item = Point>) -> Option<Self> {
+        points.filter(|p| p.0.is_finite() && p.1.is_finite()).fold(
+            None,
+            |b: Option<Bounds>, (x, y)| {
+                Some(match b {
+                    None => Bounds {
+                        x: (x, x),
+                        y: (y, y),
+                    },
+                    Some(b) => Bounds {
+                        x: (b.x.0.min(x), b.x.1.max(x)),
+                        y: (b.y.0.min(y), b.y.1.max(y)),
+                    },
+                })
+            },
+        )
+    }
+}
+
+/// Pixel sizes and data ranges chosen so one metre is as long along y as along x.
+struct Layout {
+    height: u32,
+    x: (f64, f64),
+    y: (f64, f64),
+    label_area: u32,
+    title_area: u32,
+}
+
+impl Layout {
+    fn new(b: Bounds, with_text: bool) -> Self {
+        let (label_area, title_area) = if with_text { (LABEL_AREA, 40) } else { (0, 0) };
+        let pad = 0.05 * (b.x.1 - b.x.0).max(b.y.1 - b.y.0).max(0.1);
+        let (x, y) = ((b.x.0 - pad, b.x.1 + pad), (b.y.0 - pad, b.y.1 + pad));
+        let plot_width = f64::from(WIDTH - 2 * MARGIN - label_area);
+        // Height from the aspect ratio, kept within sensible image proportions.
+        let wanted = plot_width * (y.1 - y.0) / (x.1 - x.0);
+        let plot_height = wanted.clamp(0.25 * plot_width, 1.5 * plot_width).round();
+        let height = plot_height as u32 + 2 * MARGIN + label_area + title_area;
+        // Widen whichever range is short so the metres per pixel agree.
+        let scale = ((x.1 - x.0) / plot_width).max((y.1 - y.0) / plot_height);
+        let widen = |r: (f64, f64), pixels: f64| {
+            let (mid, half) = (0.5 * (r.0 + r.1), 0.5 * scale * pixels);
+            (mid - half, mid + half)
+        };
+        Layout {
+            height,
+            x: widen(x, plot_width),
+            y: widen(y, plot_height),
+            label_area,
+            title_area,
+        }
+    }
+}
+
+const HEAD_COLOUR: RGBColor = RGBColor(31, 119, 180);
+const TAIL_COLOUR: RGBColor = RGBColor(214, 39, 40);
+const BODY_COLOUR: RGBColor = RGBColor(60, 60, 60);
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    layout: &Layout,
+    title: &str,
+    trace: &SwimTrace,
+) -> Result<(), Box<dyn std::error::Error + 'static>>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let with_text = layout.label_area > 0;
+    // The title gets its own strip so the plotting area has exactly the size Layout assumed.
+    let (title_strip, body) = root.split_vertically(layout.title_area);
+    if with_text {
+        let style = TextStyle::from(("sans-serif", 20).into_font())
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        let centre = (
+            WIDTH as i32 / 2,
+            layout.title_area as i32 / 2 + MARGIN as i32 / 2,
+        );
+        title_strip.draw_text(title, &style, centre)?;
+    }
+    let mut chart = ChartBuilder::on(&body)
+        .margin(MARGIN)
+        .x_label_area_size(layout.label_area)
+        .y_label_area_size(layout.label_area)
+        .build_cartesian_2d(layout.x.0..layout.x.1, layout.y.0..layout.y.1)?;
+    if with_text {
+        chart
+            .configure_mesh()
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .label_style(("sans-serif", 16))
+            .axis_desc_style(("sans-serif", 18))
+            .light_line_style(WHITE.mix(0.0))
+            .draw()?;
+    } else {
+        draw_unlabelled_grid(&mut chart, layout)?;
+    }
+
+    for (_, outline) in &trace.outlines {
+        let closed = outline.iter().chain(outline.first()).copied();
+        chart.draw_series(std::iter::once(Polygon::new(
+            outline.clone(),
+            BODY_COLOUR.mix(0.12).filled(),
+        )))?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            closed.collect::<Vec<_>>(),
+            BODY_COLOUR.stroke_width(1),
+        )))?;
+    }
+    let head = chart.draw_series(LineSeries::new(
+        trace.head.iter().copied(),
+        HEAD_COLOUR.stroke_width(2),
+    ))?;
+    if with_text {
+        head.label("head (nose) path").legend(|(x, y)| {
+            PathElement::new(vec![(x, y), (x + 20, y)], HEAD_COLOUR.stroke_width(2))
+        });
+    }
+    let tail = chart.draw_series(LineSeries::new(
+        trace.tail.iter().copied(),
+        TAIL_COLOUR.stroke_width(1),
+    ))?;
+    if with_text {
+        tail.label("tail tip path")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], TAIL_COLOUR));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font(("sans-serif", 16))
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// Grid lines at round spacings and a frame, drawn without any text.
+fn draw_unlabelled_grid<DB: DrawingBackend>(
+    chart: &mut ChartContext<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    layout: &Layout,
+) -> Result<(), Box<dyn std::error::Error + 'static>>
+where
+    DB::ErrorType: 'static,
+{
+    let spacing = round_spacing((layout.x.1 - layout.x.0).max(layout.y.1 - layout.y.0) / 10.0);
+    let grid = RGBColor(210, 210, 210);
+    let ticks = |r: (f64, f64)| {
+        let first = (r.0 / spacing).ceil() as i64;
+        let last = (r.1 / spacing).floor() as i64;
+        (first..=last).map(move |i| i as f64 * spacing)
+    };
+    let (x, y) = (layout.x, layout.y);
+    let vertical = ticks(x).map(|v| PathElement::new(vec![(v, y.0), (v, y.1)], grid));
+    let horizontal = ticks(y).map(|v| PathElement::new(vec![(x.0, v), (x.1, v)], grid));
+    chart.draw_series(vertical.chain(horizontal))?;
+    let frame = vec![(x.0, y.0), (x.1, y.0), (x.1, y.1), (x.0, y.1), (x.0, y.0)];
+    chart.draw_series(std::iter::once(PathElement::new(frame, BLACK)))?;
+    Ok(())
+}
+
+/// The 1, 2 or 5 times a power of ten nearest above `raw`.
+fn round_spacing(raw: f64) -> f64 {
+    let decade = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * decade)
+        .find(|&s| s >= raw)
+        .unwrap_or(10.0 * decade)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layout_gives_equal_metres_per_pixel_on_both_axes() {
+        let b = Bounds {
+            x: (0.0, 16.0),
+            y: (-1.0, 2.0),
+        };
+        for with_text in [true, false] {
+            let l = Layout::new(b, with_text);
+            let plot_w = f64::from(WIDTH - 2 * MARGIN - l.label_area);
+            let plot_h = f64::from(l.height - 2 * MARGIN - l.label_area - l.title_area);
+            let sx = (l.x.1 - l.x.0) / plot_w;
+            let sy = (l.y.1 - l.y.0) / plot_h;
+            assert!((sx - sy).abs() < 1e-12 * sx, "{sx} {sy}");
+            assert!(l.x.0 <= b.x.0 && l.x.1 >= b.x.1 && l.y.0 <= b.y.0 && l.y.1 >= b.y.1);
+        }
+    }
+
+    #[test]
+    fn round_spacing_picks_one_two_or_five_times_a_power_of_ten() {
+        assert_eq!(round_spacing(0.7), 1.0);
+        assert_eq!(round_spacing(1.3), 2.0);
+        assert_eq!(round_spacing(0.03), 0.05);
+    }
+}

@@ -1,0 +1,325 @@
+//! `eel simulate` run as a user runs it: the built binary, its output and files.
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use eelswimmer::fmu::variables::{self, Access};
+use eelswimmer::{GaitInputs, Outputs, Params, Swimmer};
+
+fn eel(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_eel"))
+        .args(args)
+        .output()
+        .expect("the eel binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh scratch directory per test.
+fn scratch(test: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(test);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+type Getter = fn(&Outputs) -> f64;
+
+fn output_getters() -> Vec<(&'static str, Getter)> {
+    variables::variables()
+        .iter()
+        .filter_map(|v| match v.access {
+            Access::Output { get } => Some((v.name, get)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Header and rows of a CSV file, the rows parsed to f64.
+fn read_csv(path: &PathBuf) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut reader = csv::Reader::from_path(path).unwrap();
+    let header = reader.headers().unwrap().iter().map(String::from).collect();
+    let rows = reader
+        .records()
+        .map(|r| r.unwrap().iter().map(|x| x.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+fn run_ok(args: &[&str]) -> Output {
+    let out = eel(args);
+    assert!(
+        out.status.success(),
+        "eel {args:?} failed: {}",
+        stderr(&out)
+    );
+    out
+}
+
+/// The number printed after `label` on the metrics line that starts with it.
+fn printed_number(text: &str, label: &str) -> f64 {
+    let line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with(label))
+        .unwrap_or_else(|| panic!("no line {label:?} in\n{text}"));
+    line.trim_start()[label.len()..]
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap()
+}
+
+#[test]
+fn defaults_run_the_paper_gait_for_20_s_and_print_the_last_cycle_metrics() {
+    let out = run_ok(&["simulate", "--quiet"]);
+    let text = stdout(&out);
+    let mut swimmer = Swimmer::paper_initial();
+    for k in 1..=2000 {
+        swimmer.advance_to(k as f64 * 0.01).unwrap();
+    }
+    let cycle = *swimmer.last_cycle().unwrap();
+    let cycles = printed_number(&text, "simulated 20 s; gait cycles completed:");
+    assert_eq!(cycles, swimmer.outputs().cycle_count as f64);
+    assert!(cycles >= 20.0, "{text}");
+    let speed = printed_number(&text, "mean speed");
+    assert_eq!(format!("{speed:.6}"), format!("{:.6}", cycle.mean_speed));
+    assert!(speed > 0.5 && speed < 1.0, "{text}");
+    let checks = [
+        ("mean fluid power", cycle.mean_power),
+        ("efficiency eta_f", cycle.efficiency),
+        ("Strouhal number", cycle.strouhal),
+        ("tail amplitude", cycle.tail_amplitude),
+    ];
+    for (label, expected) in checks {
+        let printed = printed_number(&text, label);
+        assert_eq!(format!("{printed:.6}"), format!("{expected:.6}"), "{label}");
+    }
+    assert!(text.contains("L/s") && text.contains("final head position"));
+}
+
+#[test]
+fn csv_header_is_the_tables_output_names_and_has_a_row_per_communication_point() {
+    let dir = scratch("csv_header");
+    let csv = dir.join("out.csv");
+    run_ok(&[
+        "simulate",
+        "--stop",
+        "2",
+        "--interval",
+        "0.05",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let (header, rows) = read_csv(&csv);
+    let expected: Vec<String> = std::iter::once("time")
+        .chain(output_getters().iter().map(|(name, _)| *name))
+        .map(String::from)
+        .collect();
+    assert_eq!(header, expected);
+    assert_eq!(rows.len(), 41);
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!(row[0], k as f64 * 0.05, "time of row {k}");
+    }
+}
+
+#[test]
+fn csv_to_stdout_moves_the_metrics_to_stderr() {
+    let out = run_ok(&["simulate", "--stop", "1", "--interval", "0.1", "--csv", "-"]);
+    let text = stdout(&out);
+    assert!(text.starts_with("time,head.x,"), "{text}");
+    assert_eq!(text.lines().count(), 12);
+    assert!(stderr(&out).contains("gait cycles completed"));
+}
+
+#[test]
+fn schedule_changes_the_outputs_after_its_time_and_not_before() {
+    let dir = scratch("schedule_effect");
+    let config = dir.join("turn.toml");
+    std::fs::write(
+        &config,
+        "[[schedule]]\ntime = 1.0\nfrequency = 1.0\nturn_curvature = 0.5\n",
+    )
+    .unwrap();
+    let (with, without) = (dir.join("with.csv"), dir.join("without.csv"));
+    let common = ["simulate", "--stop", "3", "--interval", "0.1", "--csv"];
+    run_ok(
+        &[
+            &common[..],
+            &[with.to_str().unwrap()],
+            &["--config", config.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    run_ok(&[&common[..], &[without.to_str().unwrap()]].concat());
+    let (header, a) = read_csv(&with);
+    let (_, b) = read_csv(&without);
+    let heading = header.iter().position(|h| h == "head.heading").unwrap();
+    let yaw_rate = header.iter().position(|h| h == "head.yaw_rate").unwrap();
+    for (ra, rb) in a.iter().zip(&b).take_while(|(r, _)| r[0] < 1.0) {
+        assert_eq!(ra, rb, "rows before the change must not differ");
+    }
+    for (ra, rb) in a.iter().zip(&b).filter(|(r, _)| r[0] > 1.0) {
+        assert_ne!(ra[yaw_rate], rb[yaw_rate], "t = {}", ra[0]);
+    }
+    let turned = a.last().unwrap()[heading] - b.last().unwrap()[heading];
+    assert!(
+        turned.abs() > 0.1,
+        "the turn changed the heading by only {turned} rad"
+    );
+}
+
+#[test]
+fn bad_values_exit_non_zero_with_a_message_naming_the_field() {
+    let dir = scratch("bad_values");
+    let typo = dir.join("typo.toml");
+    std::fs::write(&typo, "[solver]\ncels = 50\n").unwrap();
+    let bad_entry = dir.join("bad_entry.toml");
+    std::fs::write(&bad_entry, "[[schedule]]\ntime = 0.5\nturn = 1.0\n").unwrap();
+    let off_grid = dir.join("off_grid.toml");
+    std::fs::write(&off_grid, "[[schedule]]\ntime = 0.005\nalpha = 2\n").unwrap();
+    let cases: [(&[&str], &[&str]); 6] = [
+        (&["--wavelength", "-1"], &["gait.wavelength", "-1"]),
+        (&["--cells", "3"], &["solver.cells", "3"]),
+        (&["--law", "7"], &["gait.law", "7"]),
+        (&["--config", typo.to_str().unwrap()], &["cels"]),
+        (&["--config", bad_entry.to_str().unwrap()], &["turn"]),
+        (
+            &["--config", off_grid.to_str().unwrap()],
+            &["0.005", "interval"],
+        ),
+    ];
+    for (flags, words) in cases {
+        let out = eel(&[&["simulate", "--stop", "1"][..], flags].concat());
+        let message = stderr(&out);
+        assert!(!out.status.success(), "{flags:?} was accepted");
+        assert!(!message.contains("panicked"), "{flags:?}: {message}");
+        for word in words {
+            assert!(
+                message.contains(word),
+                "{flags:?}: {word:?} not in {message}"
+            );
+        }
+    }
+}
+
+#[test]
+fn period_flag_sets_the_frequency_to_its_inverse() {
+    let dir = scratch("period");
+    let (by_period, by_frequency) = (dir.join("p.csv"), dir.join("f.csv"));
+    let common = ["simulate", "--stop", "1", "--interval", "0.1", "--csv"];
+    run_ok(
+        &[
+            &common[..],
+            &[by_period.to_str().unwrap(), "--period", "0.5"],
+        ]
+        .concat(),
+    );
+    run_ok(
+        &[
+            &common[..],
+            &[by_frequency.to_str().unwrap(), "--frequency", "2"],
+        ]
+        .concat(),
+    );
+    let default = dir.join("d.csv");
+    run_ok(&[&common[..], &[default.to_str().unwrap()]].concat());
+    assert_eq!(read_csv(&by_period), read_csv(&by_frequency));
+    assert_ne!(read_csv(&by_period).1, read_csv(&default).1);
+}
+
+#[test]
+fn svg_plot_draws_the_paths_and_one_polygon_per_outline() {
+    let dir = scratch("plot_svg");
+    let svg = dir.join("swim.svg");
+    run_ok(&[
+        "simulate",
+        "--stop",
+        "2",
+        "--outlines",
+        "4",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg"), "{}", &text[..text.len().min(80)]);
+    // plotters writes paths as <polyline> and filled outlines as <polygon>.
+    assert_eq!(text.matches("<polygon").count(), 4);
+    assert!(text.matches("<polyline").count() >= 2 + 4);
+    assert!(text.contains("x (m)") && text.contains("y (m)") && text.contains("A = 0.08 m"));
+}
+
+#[test]
+fn png_plot_is_written_without_needing_fonts() {
+    let dir = scratch("plot_png");
+    let png = dir.join("swim.png");
+    run_ok(&["simulate", "--stop", "1", "--plot", png.to_str().unwrap()]);
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(bytes.len() > 1000);
+}
+
+#[test]
+fn csv_equals_a_direct_swimmer_run_with_the_same_schedule_bit_for_bit() {
+    let dir = scratch("bit_for_bit");
+    let config = dir.join("schedule.toml");
+    std::fs::write(
+        &config,
+        "[inputs]\namplitude = 0.1\n\
+         [[schedule]]\ntime = 0.5\nfrequency = 1.0\nturn_curvature = 0.5\n\
+         [[schedule]]\ntime = 1.2\nalpha = 2.0\n",
+    )
+    .unwrap();
+    let csv = dir.join("out.csv");
+    let args = ["simulate", "--stop", "2", "--interval", "0.02", "--csv"];
+    run_ok(
+        &[
+            &args[..],
+            &[csv.to_str().unwrap(), "--config", config.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    let (_, rows) = read_csv(&csv);
+
+    let interval = 0.02;
+    let initial = GaitInputs {
+        amplitude: 0.1,
+        ..GaitInputs::default()
+    };
+    let turning = GaitInputs {
+        frequency: 1.0,
+        turn_curvature: 0.5,
+        ..initial
+    };
+    let schedule = [
+        (25, turning),
+        (
+            60,
+            GaitInputs {
+                alpha: 2.0,
+                ..turning
+            },
+        ),
+    ];
+    let mut swimmer = Swimmer::new(Params::default(), initial).unwrap();
+    let getters = output_getters();
+    assert_eq!(rows.len(), 101);
+    for (k, row) in rows.iter().enumerate() {
+        if k > 0 {
+            swimmer.advance_to(k as f64 * interval).unwrap();
+        }
+        for (_, inputs) in schedule.iter().filter(|(step, _)| *step == k) {
+            swimmer.set_inputs(*inputs).unwrap();
+        }
+        let o = swimmer.outputs();
+        assert_eq!(row[0].to_bits(), o.time.to_bits(), "time at row {k}");
+        for (i, (name, get)) in getters.iter().enumerate() {
+            assert_eq!(row[i + 1].to_bits(), get(o).to_bits(), "{name} at row {k}");
+        }
+    }
+}
