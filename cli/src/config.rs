@@ -234,6 +234,26 @@ mod tests {
     }
 
     #[test]
+    fn paper_initial_example_spells_out_exactly_the_model_defaults() {
+        let config =
+            RunConfig::from_toml(include_str!("../../examples/paper_initial.toml")).unwrap();
+        assert_eq!(config.params, Params::default());
+        assert_eq!(config.inputs, GaitInputs::default());
+        assert!(config.schedule.is_empty());
+    }
+
+    #[test]
+    fn turning_example_swims_straight_then_adds_a_turn_on_the_default_grid() {
+        let config = RunConfig::from_toml(include_str!("../../examples/turning.toml")).unwrap();
+        assert_eq!(config.inputs, GaitInputs::default());
+        let switches = resolve_schedule(config.inputs, &config.schedule, 0.01).unwrap();
+        assert_eq!(switches.len(), 1);
+        assert_eq!(switches[0].step, 600);
+        assert_eq!(config.inputs.turn_curvature, 0.0);
+        assert!(switches[0].inputs.turn_curvature > 0.0);
+    }
+
+    #[test]
     fn out_of_range_inputs_are_rejected_with_the_variable_name() {
         let inputs = GaitInputs {
             amplitude: 0.7,

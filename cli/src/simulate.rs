@@ -320,7 +320,8 @@ fn gait_title(swimmer: &Swimmer, changes: usize) -> String {
         g.turn_curvature
     );
     if changes > 0 {
-        title += &format!(" (final, after {changes} schedule changes)");
+        let plural = if changes == 1 { "" } else { "s" };
+        title += &format!(" (final, after {changes} schedule change{plural})");
     }
     title
 }
