@@ -6,4 +6,4 @@
 pub mod fmu;
 pub mod model;
 
-pub use model::{GaitInputs, ModelError, Outputs, Params, Swimmer};
+pub use model::{GaitInputs, GaitLaw, ModelError, Outputs, Params, Swimmer};
