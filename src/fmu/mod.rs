@@ -2,4 +2,10 @@
 //! causality, units, bounds, accessors) from which the modelDescription.xml, the
 //! getters and setters, the documentation and the tests are all generated.
 //! This module knows the model; the generic C plumbing in `fmi2` does not.
+pub mod eel;
 pub mod variables;
+
+pub use eel::EelFmu;
+
+// The FMI 2.0 C symbols of the shared library, for this model.
+crate::export_fmi2!(EelFmu);

@@ -1,0 +1,270 @@
+//! The swimmer behind the generic FMI layer (the Reference FMUs' `model.c`):
+//! every get and set goes through the variable table; the swimmer is built at
+//! fmi2ExitInitializationMode from the parameters set.
+use serde::{Deserialize, Serialize};
+
+use super::variables::{self, Access, Causality, VarType, Variability, Variable};
+use crate::fmi2::{CoSimModel, Phase, StepFailure, ValueType};
+use crate::model::{GaitInputs, ModelError, Params, Snapshot, Swimmer};
+
+/// The FMU's model: the values set so far and, once initialised, the swimmer.
+pub struct EelFmu {
+    params: Params,
+    inputs: GaitInputs,
+    /// FMI time of swimmer time 0 (fmi2SetupExperiment's startTime).
+    start_time: f64,
+    /// Before initialisation a preview built on demand for output getters
+    /// (initial values of the calculated outputs); afterwards the swimmer.
+    swimmer: Option<Swimmer>,
+    initialized: bool,
+}
+
+/// What an FMU state holds of the model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EelSnapshot {
+    params: Params,
+    inputs: GaitInputs,
+    start_time: f64,
+    /// Present once initialised.
+    swimmer: Option<Snapshot>,
+}
+
+fn var_type(value_type: ValueType) -> VarType {
+    match value_type {
+        ValueType::Real => VarType::Real,
+        ValueType::Integer => VarType::Integer,
+        ValueType::Boolean => VarType::Boolean,
+    }
+}
+
+fn lookup(value_type: ValueType, vr: u32) -> Result<&'static Variable, String> {
+    variables::find(var_type(value_type), vr)
+        .ok_or_else(|| format!("unknown {value_type:?} value reference {vr}"))
+}
+
+/// Whether `v` may be set in `phase` (FMI 2.0 section 4.2.4, fmu-interface.md
+/// "Where to set what"): fixed parameters until initialisation ends, tunables
+/// and inputs at any time a set is allowed at all.
+fn settable(v: &Variable, phase: Phase) -> Result<(), &'static str> {
+    match (v.causality, v.variability, phase) {
+        (Causality::Output, ..) => Err("is an output and cannot be set"),
+        (Causality::Parameter, Variability::Fixed, Phase::StepComplete) => {
+            Err("is a fixed parameter and cannot be set after initialisation")
+        }
+        _ => Ok(()),
+    }
+}
+
+fn check_value(v: &Variable, value: f64) -> Result<(), String> {
+    if v.var_type == VarType::Boolean || v.in_range(value) {
+        return Ok(());
+    }
+    if !value.is_finite() {
+        return Err(format!("{} = {value}: not a finite number", v.name));
+    }
+    let bound = |b: Option<f64>| b.map_or("unbounded".to_string(), |x| x.to_string());
+    Err(format!(
+        "{} = {value} is outside its range [{}, {}]",
+        v.name,
+        bound(v.min),
+        bound(v.max)
+    ))
+}
+
+/// Every parameter and input within its declared bounds (for restored states).
+fn check_table(params: &Params, inputs: &GaitInputs) -> Result<(), String> {
+    for v in variables::variables() {
+        let value = match v.access {
+            Access::Parameter { get, .. } => get(params),
+            Access::Input { get, .. } => get(inputs),
+            Access::Output { .. } => continue,
+        };
+        check_value(v, value)?;
+    }
+    Ok(())
+}
+
+fn is_integration_failure(e: &ModelError) -> bool {
+    matches!(
+        e,
+        ModelError::StepSizeUnderflow { .. }
+            | ModelError::NonFiniteState { .. }
+            | ModelError::TooManySteps { .. }
+    )
+}
+
+impl EelFmu {
+    /// The swimmer, building the pre-initialisation preview if needed.
+    fn swimmer_for_outputs(&mut self) -> Result<&Swimmer, String> {
+        if self.swimmer.is_none() {
+            let preview = Swimmer::new(self.params.clone(), self.inputs)
+                .map_err(|e| format!("outputs cannot be computed: {e}"))?;
+            self.swimmer = Some(preview);
+        }
+        Ok(self.swimmer.as_ref().expect("just built"))
+    }
+
+    fn cycle_message(&self, swimmer: &Swimmer) -> Option<String> {
+        let cycle = swimmer.last_cycle()?;
+        Some(format!(
+            "gait cycle {} completed at t = {} s: mean speed {} m/s, mean fluid power {} W, efficiency {}, Strouhal {}",
+            swimmer.outputs().cycle_count,
+            swimmer.time() + self.start_time,
+            cycle.mean_speed,
+            cycle.mean_power,
+            cycle.efficiency,
+            cycle.strouhal
+        ))
+    }
+}
+
+impl CoSimModel for EelFmu {
+    type Snapshot = EelSnapshot;
+
+    fn guid() -> &'static str {
+        variables::guid()
+    }
+
+    fn log_categories() -> &'static [(&'static str, &'static str)] {
+        variables::LOG_CATEGORIES
+    }
+
+    fn new() -> Self {
+        EelFmu {
+            params: Params::default(),
+            inputs: GaitInputs::default(),
+            start_time: 0.0,
+            swimmer: None,
+            initialized: false,
+        }
+    }
+
+    fn get(
+        &mut self,
+        value_type: ValueType,
+        value_references: &[u32],
+        values: &mut [f64],
+    ) -> Result<(), String> {
+        let rows = value_references
+            .iter()
+            .map(|&vr| lookup(value_type, vr))
+            .collect::<Result<Vec<_>, _>>()?;
+        let needs_outputs = rows
+            .iter()
+            .any(|v| matches!(v.access, Access::Output { .. }));
+        if needs_outputs {
+            self.swimmer_for_outputs()?;
+        }
+        for (out, v) in values.iter_mut().zip(rows) {
+            *out = match v.access {
+                Access::Parameter { get, .. } => get(&self.params),
+                Access::Input { get, .. } => get(&self.inputs),
+                Access::Output { get } => get(self.swimmer.as_ref().expect("built").outputs()),
+            };
+        }
+        Ok(())
+    }
+
+    fn set(
+        &mut self,
+        phase: Phase,
+        value_type: ValueType,
+        value_references: &[u32],
+        values: &[f64],
+    ) -> Result<(), String> {
+        // Validate and apply on copies; commit only if every value is accepted.
+        let mut params = self.params.clone();
+        let mut inputs = self.inputs;
+        for (&vr, &value) in value_references.iter().zip(values) {
+            let v = lookup(value_type, vr)?;
+            settable(v, phase)
+                .map_err(|why| format!("{} = {value} refused: {} {why}", v.name, v.name))?;
+            check_value(v, value)?;
+            match v.access {
+                Access::Parameter { set, .. } => set(&mut params, value),
+                Access::Input { set, .. } => set(&mut inputs, value),
+                Access::Output { .. } => unreachable!("outputs are not settable"),
+            }
+        }
+        if self.initialized {
+            let swimmer = self.swimmer.as_mut().expect("initialised");
+            inputs.validate().map_err(|e| e.to_string())?;
+            params.tunables().validate().map_err(|e| e.to_string())?;
+            if inputs != self.inputs {
+                swimmer.set_inputs(inputs).map_err(|e| e.to_string())?;
+            }
+            if params.tunables() != self.params.tunables() {
+                swimmer
+                    .set_tunables(params.tunables())
+                    .map_err(|e| e.to_string())?;
+            }
+        } else {
+            self.swimmer = None;
+        }
+        self.params = params;
+        self.inputs = inputs;
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), String> {
+        let swimmer = Swimmer::new(self.params.clone(), self.inputs).map_err(|e| e.to_string())?;
+        self.swimmer = Some(swimmer);
+        self.start_time = start_time;
+        self.initialized = true;
+        Ok(())
+    }
+
+    fn do_step(&mut self, _from: f64, to: f64) -> Result<Vec<String>, StepFailure> {
+        let swimmer = self.swimmer.as_mut().expect("initialised before stepping");
+        let cycles_before = swimmer.outputs().cycle_count;
+        let result = swimmer.advance_to(to - self.start_time);
+        let swimmer = self.swimmer.as_ref().expect("initialised");
+        let mut events = Vec::new();
+        if swimmer.outputs().cycle_count != cycles_before {
+            events.extend(self.cycle_message(swimmer));
+        }
+        match result {
+            Ok(()) => Ok(events),
+            Err(e) if is_integration_failure(&e) => Err(StepFailure::Discard {
+                time: swimmer.time() + self.start_time,
+                message: e.to_string(),
+            }),
+            Err(e) => Err(StepFailure::Error(e.to_string())),
+        }
+    }
+
+    fn snapshot(&self) -> EelSnapshot {
+        EelSnapshot {
+            params: self.params.clone(),
+            inputs: self.inputs,
+            start_time: self.start_time,
+            swimmer: self
+                .swimmer
+                .as_ref()
+                .filter(|_| self.initialized)
+                .map(Swimmer::snapshot),
+        }
+    }
+
+    fn restore(&mut self, s: &EelSnapshot) -> Result<(), String> {
+        check_table(&s.params, &s.inputs)?;
+        if !s.start_time.is_finite() {
+            return Err(format!("start time {} is not finite", s.start_time));
+        }
+        let swimmer = match &s.swimmer {
+            Some(snap) => {
+                if snap.params != s.params || snap.inputs != s.inputs {
+                    return Err("inconsistent FMU state: the swimmer's parameters differ".into());
+                }
+                Some(Swimmer::from_snapshot(snap).map_err(|e| e.to_string())?)
+            }
+            None => None,
+        };
+        self.initialized = swimmer.is_some();
+        self.swimmer = swimmer;
+        self.params = s.params.clone();
+        self.inputs = s.inputs;
+        self.start_time = s.start_time;
+        Ok(())
+    }
+}
