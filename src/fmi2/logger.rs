@@ -94,7 +94,8 @@ impl Logger {
         Logger {
             callback,
             environment,
-            instance_name: escape(instance_name),
+            // Passed back as given (it is not a message), minus impossible NULs.
+            instance_name: CString::new(instance_name.replace('\0', " ")).expect("NULs replaced"),
             categories,
         }
     }

@@ -31,4 +31,7 @@ pub mod model;
 pub mod states;
 pub mod types;
 
+#[cfg(test)]
+mod tests;
+
 pub use model::{CoSimModel, Phase, StepFailure, ValueType};

@@ -268,3 +268,43 @@ impl CoSimModel for EelFmu {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi2::logger::Category;
+
+    #[test]
+    fn every_category_the_fmi_layer_writes_is_declared() {
+        for c in Category::ALL {
+            assert!(
+                variables::LOG_CATEGORIES
+                    .iter()
+                    .any(|(n, _)| *n == c.name()),
+                "{} not in LOG_CATEGORIES",
+                c.name()
+            );
+        }
+    }
+
+    #[test]
+    fn a_refused_batch_changes_nothing_even_after_valid_entries() {
+        let mut m = EelFmu::new();
+        let amplitude = variables::variables()
+            .iter()
+            .find(|v| v.name == "gait.amplitude")
+            .unwrap()
+            .value_reference;
+        let e = m
+            .set(
+                Phase::Instantiated,
+                ValueType::Real,
+                &[1, amplitude],
+                &[2.0, 9.0],
+            )
+            .unwrap_err();
+        assert!(e.contains("gait.amplitude") && e.contains('9'), "{e}");
+        assert_eq!(m.params, Params::default());
+        assert_eq!(m.inputs, GaitInputs::default());
+    }
+}

@@ -1,0 +1,495 @@
+//! Shared importer for the FMI tests: loads the PACKAGED shared library with
+//! libloading, exactly as a master would, and wraps the C calls.
+//!
+//! Library lookup, in order:
+//! 1. `$EELSWIMMER_SO`: a shared library to load directly (development, before packaging);
+//! 2. `$EELSWIMMER_FMU`, else `target/fmu/EelSwimmer.fmu`: `binaries/linux64/EelSwimmer.so`
+//!    is extracted with the zip crate into a fresh temporary directory.
+//!
+//! Logger: the standard's `fmi2CallbackLogger` is variadic, which stable Rust
+//! cannot define. The FMU passes every message, fully escaped (`%%`, `##`), as
+//! the format string and no variadic arguments, so a callback with the five
+//! fixed parameters reads everything there is (on x86-64 System V a variadic
+//! call with no variadic arguments passes the fixed ones exactly as a plain
+//! call). [`Log`] records what it receives, unescaped for convenience.
+#![allow(dead_code, non_snake_case)]
+
+use std::ffi::{CStr, CString, c_char, c_int, c_uint, c_void};
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, OnceLock};
+
+pub type Component = *mut c_void;
+pub type FmuState = *mut c_void;
+pub type Vr = c_uint;
+pub type Status = c_int;
+
+pub const OK: Status = 0;
+pub const WARNING: Status = 1;
+pub const DISCARD: Status = 2;
+pub const ERROR: Status = 3;
+pub const FATAL: Status = 4;
+
+pub const MODEL_EXCHANGE: c_int = 0;
+pub const CO_SIMULATION: c_int = 1;
+
+pub const DO_STEP_STATUS: c_int = 0;
+pub const PENDING_STATUS: c_int = 1;
+pub const LAST_SUCCESSFUL_TIME: c_int = 2;
+pub const TERMINATED: c_int = 3;
+
+pub type LoggerFn = extern "C" fn(*mut c_void, *const c_char, Status, *const c_char, *const c_char);
+
+#[repr(C)]
+pub struct Callbacks {
+    pub logger: Option<LoggerFn>,
+    pub allocate_memory: Option<extern "C" fn(usize, usize) -> *mut c_void>,
+    pub free_memory: Option<extern "C" fn(*mut c_void)>,
+    pub step_finished: Option<extern "C" fn(*mut c_void, Status)>,
+    pub component_environment: *mut c_void,
+}
+
+macro_rules! api {
+    ($($name:ident : fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
+        /// Every FMI 2.0 function of the library, resolved by name.
+        pub struct Api {
+            _lib: libloading::Library,
+            $(pub $name: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
+        }
+
+        impl Api {
+            fn load(path: &Path) -> Api {
+                // SAFETY: loading our own FMU library; its initialisers are Rust's.
+                let lib = unsafe { libloading::Library::new(path) }
+                    .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
+                $(
+                    // SAFETY: the symbol has the standard's signature, declared above.
+                    let $name = unsafe {
+                        *lib.get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>(
+                            concat!(stringify!($name), "\0").as_bytes(),
+                        )
+                        .unwrap_or_else(|e| panic!("symbol {} missing: {e}", stringify!($name)))
+                    };
+                )*
+                Api { _lib: lib, $($name,)* }
+            }
+        }
+    };
+}
+
+api! {
+    fmi2GetTypesPlatform: fn() -> *const c_char;
+    fmi2GetVersion: fn() -> *const c_char;
+    fmi2SetDebugLogging: fn(Component, c_int, usize, *const *const c_char) -> Status;
+    fmi2Instantiate: fn(*const c_char, c_int, *const c_char, *const c_char, *const Callbacks, c_int, c_int) -> Component;
+    fmi2FreeInstance: fn(Component);
+    fmi2SetupExperiment: fn(Component, c_int, f64, f64, c_int, f64) -> Status;
+    fmi2EnterInitializationMode: fn(Component) -> Status;
+    fmi2ExitInitializationMode: fn(Component) -> Status;
+    fmi2Terminate: fn(Component) -> Status;
+    fmi2Reset: fn(Component) -> Status;
+    fmi2GetReal: fn(Component, *const Vr, usize, *mut f64) -> Status;
+    fmi2GetInteger: fn(Component, *const Vr, usize, *mut c_int) -> Status;
+    fmi2GetBoolean: fn(Component, *const Vr, usize, *mut c_int) -> Status;
+    fmi2GetString: fn(Component, *const Vr, usize, *mut *const c_char) -> Status;
+    fmi2SetReal: fn(Component, *const Vr, usize, *const f64) -> Status;
+    fmi2SetInteger: fn(Component, *const Vr, usize, *const c_int) -> Status;
+    fmi2SetBoolean: fn(Component, *const Vr, usize, *const c_int) -> Status;
+    fmi2SetString: fn(Component, *const Vr, usize, *const *const c_char) -> Status;
+    fmi2GetFMUstate: fn(Component, *mut FmuState) -> Status;
+    fmi2SetFMUstate: fn(Component, FmuState) -> Status;
+    fmi2FreeFMUstate: fn(Component, *mut FmuState) -> Status;
+    fmi2SerializedFMUstateSize: fn(Component, FmuState, *mut usize) -> Status;
+    fmi2SerializeFMUstate: fn(Component, FmuState, *mut c_char, usize) -> Status;
+    fmi2DeSerializeFMUstate: fn(Component, *const c_char, usize, *mut FmuState) -> Status;
+    fmi2GetDirectionalDerivative: fn(Component, *const Vr, usize, *const Vr, usize, *const f64, *mut f64) -> Status;
+    fmi2EnterEventMode: fn(Component) -> Status;
+    fmi2NewDiscreteStates: fn(Component, *mut c_void) -> Status;
+    fmi2EnterContinuousTimeMode: fn(Component) -> Status;
+    fmi2CompletedIntegratorStep: fn(Component, c_int, *mut c_int, *mut c_int) -> Status;
+    fmi2SetTime: fn(Component, f64) -> Status;
+    fmi2SetContinuousStates: fn(Component, *const f64, usize) -> Status;
+    fmi2GetDerivatives: fn(Component, *mut f64, usize) -> Status;
+    fmi2GetEventIndicators: fn(Component, *mut f64, usize) -> Status;
+    fmi2GetContinuousStates: fn(Component, *mut f64, usize) -> Status;
+    fmi2GetNominalsOfContinuousStates: fn(Component, *mut f64, usize) -> Status;
+    fmi2SetRealInputDerivatives: fn(Component, *const Vr, usize, *const c_int, *const f64) -> Status;
+    fmi2GetRealOutputDerivatives: fn(Component, *const Vr, usize, *const c_int, *mut f64) -> Status;
+    fmi2DoStep: fn(Component, f64, f64, c_int) -> Status;
+    fmi2CancelStep: fn(Component) -> Status;
+    fmi2GetStatus: fn(Component, c_int, *mut c_int) -> Status;
+    fmi2GetRealStatus: fn(Component, c_int, *mut f64) -> Status;
+    fmi2GetIntegerStatus: fn(Component, c_int, *mut c_int) -> Status;
+    fmi2GetBooleanStatus: fn(Component, c_int, *mut c_int) -> Status;
+    fmi2GetStringStatus: fn(Component, c_int, *mut *const c_char) -> Status;
+}
+
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target"))
+}
+
+/// Extracts the shared library from the FMU into a fresh directory.
+fn extract(fmu: &Path) -> PathBuf {
+    let file = std::fs::File::open(fmu).unwrap_or_else(|e| panic!("{}: {e}", fmu.display()));
+    let mut archive = zip::ZipArchive::new(file).expect("the FMU is a zip archive");
+    let mut entry = archive
+        .by_name("binaries/linux64/EelSwimmer.so")
+        .expect("the FMU holds binaries/linux64/EelSwimmer.so");
+    let dir = std::env::temp_dir().join(format!(
+        "eelswimmer-fmi2-test-{}-{}",
+        std::process::id(),
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_nanos())
+            .unwrap_or(0)
+    ));
+    std::fs::create_dir_all(&dir).expect("temporary directory");
+    let path = dir.join("EelSwimmer.so");
+    let mut out = std::fs::File::create(&path).expect("temporary file");
+    std::io::copy(&mut entry, &mut out).expect("extract EelSwimmer.so");
+    path
+}
+
+fn library_path() -> PathBuf {
+    if let Some(so) = std::env::var_os("EELSWIMMER_SO") {
+        return PathBuf::from(so);
+    }
+    let fmu = std::env::var_os("EELSWIMMER_FMU")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| target_dir().join("fmu").join("EelSwimmer.fmu"));
+    if !fmu.exists() {
+        panic!(
+            "{} not found: build the FMU first with `cargo run --release -p fmu-build` \
+             (or point EELSWIMMER_FMU at an .fmu, or EELSWIMMER_SO at a shared library)",
+            fmu.display()
+        );
+    }
+    extract(&fmu)
+}
+
+/// The library, loaded once per test process.
+pub fn api() -> &'static Api {
+    static API: OnceLock<Api> = OnceLock::new();
+    API.get_or_init(|| Api::load(&library_path()))
+}
+
+pub fn guid() -> &'static str {
+    eelswimmer::fmu::variables::guid()
+}
+
+/// One received log message.
+#[derive(Clone, Debug)]
+pub struct Record {
+    pub status: Status,
+    pub category: String,
+    /// The message as sent (escaped).
+    pub raw: String,
+    pub instance_name: String,
+}
+
+impl Record {
+    /// `%%` -> `%`, `##` -> `#`.
+    pub fn text(&self) -> String {
+        self.raw.replace("%%", "%").replace("##", "#")
+    }
+}
+
+/// What the logger callback collected for one instance.
+#[derive(Default)]
+pub struct Log(Mutex<Vec<Record>>);
+
+impl Log {
+    pub fn records(&self) -> Vec<Record> {
+        self.0.lock().unwrap().clone()
+    }
+    pub fn clear(&self) {
+        self.0.lock().unwrap().clear();
+    }
+    pub fn contains(&self, needle: &str) -> bool {
+        self.records().iter().any(|r| r.text().contains(needle))
+    }
+    pub fn dump(&self) -> String {
+        self.records()
+            .iter()
+            .map(|r| format!("[{} {}] {}", r.status, r.category, r.raw))
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+}
+
+fn lossy(p: *const c_char) -> String {
+    if p.is_null() {
+        return String::new();
+    }
+    // SAFETY: the FMU passes NUL-terminated strings.
+    let s = unsafe { CStr::from_ptr(p) };
+    s.to_str().expect("log strings are valid UTF-8").to_string()
+}
+
+/// The test's fmi2CallbackLogger (fixed arguments only, see the module doc).
+pub extern "C" fn record_log(
+    env: *mut c_void,
+    instance_name: *const c_char,
+    status: Status,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    // SAFETY: `env` is the `Log` we passed as componentEnvironment; it
+    // outlives the instance (see `Instance`).
+    let log = unsafe { &*(env as *const Log) };
+    log.0.lock().unwrap().push(Record {
+        status,
+        category: lossy(category),
+        raw: lossy(message),
+        instance_name: lossy(instance_name),
+    });
+}
+
+/// Instantiates with explicit arguments; returns the component (maybe NULL).
+pub fn instantiate_raw(
+    name: Option<&str>,
+    fmu_type: c_int,
+    guid: Option<&str>,
+    callbacks: Option<&Callbacks>,
+    logging_on: bool,
+) -> Component {
+    let name = name.map(|n| CString::new(n).unwrap());
+    let guid = guid.map(|g| CString::new(g).unwrap());
+    let resources = c"file:///nonexistent/resources";
+    let ptr = |s: &Option<CString>| s.as_ref().map_or(std::ptr::null(), |s| s.as_ptr());
+    // SAFETY: valid strings or NULL, callbacks valid for the call.
+    unsafe {
+        (api().fmi2Instantiate)(
+            ptr(&name),
+            fmu_type,
+            ptr(&guid),
+            resources.as_ptr(),
+            callbacks.map_or(std::ptr::null(), |c| c as *const Callbacks),
+            0,
+            c_int::from(logging_on),
+        )
+    }
+}
+
+pub fn callbacks_for(log: &Log) -> Callbacks {
+    Callbacks {
+        logger: Some(record_log),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: log as *const Log as *mut c_void,
+    }
+}
+
+/// An instance with a recording logger; freed on drop.
+pub struct Instance {
+    pub c: Component,
+    pub log: Box<Log>,
+}
+
+// SAFETY: an instance is driven by one thread at a time (it is moved, not shared).
+unsafe impl Send for Instance {}
+
+impl Instance {
+    pub fn new() -> Instance {
+        Self::with_logging("eel", false)
+    }
+
+    pub fn with_logging(name: &str, logging_on: bool) -> Instance {
+        let log = Box::new(Log::default());
+        let callbacks = callbacks_for(&log);
+        let c = instantiate_raw(
+            Some(name),
+            CO_SIMULATION,
+            Some(guid()),
+            Some(&callbacks),
+            logging_on,
+        );
+        assert!(!c.is_null(), "fmi2Instantiate failed: {}", log.dump());
+        Instance { c, log }
+    }
+
+    /// Instantiated -> initialised at t = 0 with an optional stop time.
+    pub fn initialized(stop_time: Option<f64>) -> Instance {
+        let inst = Instance::new();
+        inst.setup(0.0, stop_time);
+        inst.enter_init();
+        inst.exit_init();
+        inst
+    }
+
+    pub fn setup(&self, start: f64, stop: Option<f64>) -> Status {
+        // SAFETY: live instance.
+        unsafe {
+            (api().fmi2SetupExperiment)(
+                self.c,
+                0,
+                0.0,
+                start,
+                c_int::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        }
+    }
+
+    pub fn enter_init(&self) -> Status {
+        // SAFETY: live instance.
+        unsafe { (api().fmi2EnterInitializationMode)(self.c) }
+    }
+
+    pub fn exit_init(&self) -> Status {
+        // SAFETY: live instance.
+        unsafe { (api().fmi2ExitInitializationMode)(self.c) }
+    }
+
+    pub fn terminate(&self) -> Status {
+        // SAFETY: live instance.
+        unsafe { (api().fmi2Terminate)(self.c) }
+    }
+
+    pub fn reset(&self) -> Status {
+        // SAFETY: live instance.
+        unsafe { (api().fmi2Reset)(self.c) }
+    }
+
+    pub fn do_step(&self, t: f64, h: f64) -> Status {
+        // SAFETY: live instance.
+        unsafe { (api().fmi2DoStep)(self.c, t, h, 1) }
+    }
+
+    pub fn set_real(&self, vrs: &[Vr], values: &[f64]) -> Status {
+        assert_eq!(vrs.len(), values.len());
+        // SAFETY: arrays of nvr elements.
+        unsafe { (api().fmi2SetReal)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+
+    pub fn set_integer(&self, vrs: &[Vr], values: &[c_int]) -> Status {
+        // SAFETY: arrays of nvr elements.
+        unsafe { (api().fmi2SetInteger)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+
+    pub fn set_boolean(&self, vrs: &[Vr], values: &[c_int]) -> Status {
+        // SAFETY: arrays of nvr elements.
+        unsafe { (api().fmi2SetBoolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+
+    pub fn get_real(&self, vrs: &[Vr]) -> (Status, Vec<f64>) {
+        let mut out = vec![f64::NAN; vrs.len()];
+        // SAFETY: arrays of nvr elements.
+        let s = unsafe { (api().fmi2GetReal)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        (s, out)
+    }
+
+    /// Values that must be readable (panics otherwise).
+    pub fn reals(&self, vrs: &[Vr]) -> Vec<f64> {
+        let (s, v) = self.get_real(vrs);
+        assert_eq!(s, OK, "fmi2GetReal: {}", self.log.dump());
+        v
+    }
+
+    pub fn get_integer(&self, vrs: &[Vr]) -> (Status, Vec<c_int>) {
+        let mut out = vec![-12345; vrs.len()];
+        // SAFETY: arrays of nvr elements.
+        let s =
+            unsafe { (api().fmi2GetInteger)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        (s, out)
+    }
+
+    pub fn get_boolean(&self, vrs: &[Vr]) -> (Status, Vec<c_int>) {
+        let mut out = vec![-12345; vrs.len()];
+        // SAFETY: arrays of nvr elements.
+        let s =
+            unsafe { (api().fmi2GetBoolean)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        (s, out)
+    }
+
+    pub fn get_state(&self) -> (Status, FmuState) {
+        let mut state: FmuState = std::ptr::null_mut();
+        // SAFETY: valid out-pointer.
+        let s = unsafe { (api().fmi2GetFMUstate)(self.c, &mut state) };
+        (s, state)
+    }
+
+    pub fn set_state(&self, state: FmuState) -> Status {
+        // SAFETY: live instance; the handle is checked by the FMU.
+        unsafe { (api().fmi2SetFMUstate)(self.c, state) }
+    }
+
+    pub fn free_state(&self, mut state: FmuState) -> Status {
+        // SAFETY: valid in/out pointer.
+        unsafe { (api().fmi2FreeFMUstate)(self.c, &mut state) }
+    }
+
+    pub fn serialize(&self, state: FmuState) -> (Status, Vec<u8>) {
+        let mut size = 0usize;
+        // SAFETY: valid out-pointer.
+        let s = unsafe { (api().fmi2SerializedFMUstateSize)(self.c, state, &mut size) };
+        if s != OK {
+            return (s, Vec::new());
+        }
+        let mut bytes = vec![0u8; size];
+        // SAFETY: buffer of `size` bytes.
+        let s = unsafe {
+            (api().fmi2SerializeFMUstate)(self.c, state, bytes.as_mut_ptr().cast(), size)
+        };
+        (s, bytes)
+    }
+
+    pub fn deserialize(&self, bytes: &[u8]) -> (Status, FmuState) {
+        let mut state: FmuState = std::ptr::null_mut();
+        // SAFETY: buffer of `len` bytes, valid out-pointer.
+        let s = unsafe {
+            (api().fmi2DeSerializeFMUstate)(self.c, bytes.as_ptr().cast(), bytes.len(), &mut state)
+        };
+        (s, state)
+    }
+
+    pub fn real_status(&self, kind: c_int) -> (Status, f64) {
+        let mut v = f64::NAN;
+        // SAFETY: valid out-pointer.
+        let s = unsafe { (api().fmi2GetRealStatus)(self.c, kind, &mut v) };
+        (s, v)
+    }
+
+    pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> Status {
+        let owned: Vec<CString> = categories
+            .iter()
+            .map(|c| CString::new(*c).unwrap())
+            .collect();
+        let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
+        // SAFETY: array of valid strings.
+        unsafe { (api().fmi2SetDebugLogging)(self.c, c_int::from(on), ptrs.len(), ptrs.as_ptr()) }
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        // SAFETY: the instance is live and freed exactly once; the log box
+        // outlives it (dropped after this).
+        unsafe { (api().fmi2FreeInstance)(self.c) }
+    }
+}
+
+/// Value references by name, from the variable table.
+pub fn vr(name: &str) -> Vr {
+    eelswimmer::fmu::variables::variables()
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .value_reference
+}
+
+/// Every Real output's value reference, in table order.
+pub fn real_outputs() -> Vec<Vr> {
+    use eelswimmer::fmu::variables::{Causality, VarType, variables};
+    variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.var_type == VarType::Real)
+        .map(|v| v.value_reference)
+        .collect()
+}
+
+pub fn bits(values: &[f64]) -> Vec<u64> {
+    values.iter().map(|v| v.to_bits()).collect()
+}

@@ -1,0 +1,123 @@
+//! Logging through the importer's callback: categories, fmi2SetDebugLogging,
+//! escaping of `%` and `#`, and the "illegal call sequence" message.
+mod common;
+
+use common::*;
+
+#[test]
+fn an_illegal_call_logs_illegal_call_sequence_with_the_function_name() {
+    let inst = Instance::new();
+    assert_eq!(inst.do_step(0.0, 0.01), ERROR);
+    let records = inst.log.records();
+    let r = records
+        .iter()
+        .find(|r| r.text().contains("illegal call sequence"))
+        .expect(&inst.log.dump());
+    assert_eq!(r.status, ERROR);
+    assert_eq!(r.category, "logStatusError");
+    assert!(r.text().contains("fmi2DoStep"), "{}", r.raw);
+    assert_eq!(r.instance_name, "eel");
+}
+
+/// Every `%` and `#` of a raw message is doubled.
+fn fully_escaped(raw: &str) -> bool {
+    let mut chars = raw.chars().peekable();
+    while let Some(c) = chars.next() {
+        if (c == '%' || c == '#') && chars.next() != Some(c) {
+            return false;
+        }
+    }
+    true
+}
+
+#[test]
+fn percent_and_hash_are_escaped_in_log_messages() {
+    let inst = Instance::new();
+    assert_eq!(inst.set_debug_logging(true, &["50%#r1# %s"]), ERROR);
+    let records = inst.log.records();
+    let r = records
+        .iter()
+        .find(|r| r.raw.contains("50"))
+        .expect(&inst.log.dump());
+    assert!(r.raw.contains("50%%##r1## %%s"), "{}", r.raw);
+    assert!(
+        r.text().contains("unknown log category \"50%#r1# %s\""),
+        "{}",
+        r.text()
+    );
+    for r in &records {
+        assert!(fully_escaped(&r.raw), "{}", r.raw);
+    }
+}
+
+#[test]
+fn debug_logging_is_honoured_per_category() {
+    let calls = |inst: &Instance| {
+        inst.log
+            .records()
+            .iter()
+            .filter(|r| r.category == "logCalls")
+            .count()
+    };
+    let inst = Instance::new();
+    assert_eq!(inst.enter_init(), OK);
+    assert_eq!(calls(&inst), 0, "logging off at instantiation");
+    assert_eq!(inst.set_debug_logging(true, &["logCalls"]), OK);
+    assert_eq!(inst.exit_init(), OK);
+    assert!(
+        inst.log
+            .records()
+            .iter()
+            .any(|r| r.category == "logCalls" && r.text().contains("fmi2ExitInitializationMode"))
+    );
+    // Errors are reported by default and can be switched off by name.
+    assert_eq!(
+        inst.set_debug_logging(false, &["logCalls", "logStatusError"]),
+        OK
+    );
+    inst.log.clear();
+    assert_eq!(inst.set_real(&[9999], &[1.0]), ERROR);
+    assert!(inst.log.records().is_empty(), "{}", inst.log.dump());
+    // An unknown category changes nothing (errors still off, so nothing logged).
+    assert_eq!(
+        inst.set_debug_logging(true, &["logCalls", "noSuchCategory"]),
+        ERROR
+    );
+    assert_eq!(inst.do_step(0.0, 0.01), OK);
+    assert_eq!(calls(&inst), 0);
+    // No category list: all of them.
+    assert_eq!(inst.set_debug_logging(true, &[]), OK);
+    assert_eq!(inst.do_step(0.01, 0.01), OK);
+    // Only the step: fmi2SetDebugLogging was entered while logCalls was still off.
+    assert_eq!(calls(&inst), 1, "{}", inst.log.dump());
+}
+
+#[test]
+fn logging_on_at_instantiation_reports_calls_and_completed_gait_cycles() {
+    let inst = Instance::with_logging("eel%#1", true);
+    assert_eq!(inst.enter_init(), OK);
+    assert_eq!(inst.exit_init(), OK);
+    let mut t = 0.0;
+    for _ in 0..20 {
+        assert_eq!(inst.do_step(t, 0.1), OK);
+        t += 0.1;
+    }
+    let records = inst.log.records();
+    assert!(
+        records
+            .iter()
+            .any(|r| r.category == "logCalls" && r.text() == "fmi2DoStep")
+    );
+    let cycles: Vec<_> = records
+        .iter()
+        .filter(|r| r.category == "logEvents")
+        .collect();
+    assert!(!cycles.is_empty(), "{}", inst.log.dump());
+    assert!(
+        cycles[0].text().contains("gait cycle 1 completed"),
+        "{}",
+        cycles[0].text()
+    );
+    // The instance name is passed back as given.
+    assert!(records.iter().all(|r| r.instance_name == "eel%#1"));
+}
