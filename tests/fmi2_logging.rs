@@ -12,7 +12,7 @@ fn an_illegal_call_logs_illegal_call_sequence_with_the_function_name() {
     let r = records
         .iter()
         .find(|r| r.text().contains("illegal call sequence"))
-        .expect(&inst.log.dump());
+        .unwrap_or_else(|| panic!("{}", inst.log.dump()));
     assert_eq!(r.status, ERROR);
     assert_eq!(r.category, "logStatusError");
     assert!(r.text().contains("fmi2DoStep"), "{}", r.raw);
@@ -38,7 +38,7 @@ fn percent_and_hash_are_escaped_in_log_messages() {
     let r = records
         .iter()
         .find(|r| r.raw.contains("50"))
-        .expect(&inst.log.dump());
+        .unwrap_or_else(|| panic!("{}", inst.log.dump()));
     assert!(r.raw.contains("50%%##r1## %%s"), "{}", r.raw);
     assert!(
         r.text().contains("unknown log category \"50%#r1# %s\""),

@@ -215,7 +215,9 @@ impl CoSimModel for EelFmu {
     }
 
     fn do_step(&mut self, _from: f64, to: f64) -> Result<Vec<String>, StepFailure> {
-        let swimmer = self.swimmer.as_mut().expect("initialised before stepping");
+        let Some(swimmer) = self.swimmer.as_mut().filter(|_| self.initialized) else {
+            return Err(StepFailure::Error("the model is not initialised".into()));
+        };
         let cycles_before = swimmer.outputs().cycle_count;
         let result = swimmer.advance_to(to - self.start_time);
         let swimmer = self.swimmer.as_ref().expect("initialised");

@@ -151,9 +151,10 @@ fn extract(fmu: &Path) -> PathBuf {
     path
 }
 
-fn library_path() -> PathBuf {
+/// The library to load, and whether it is a temporary extract.
+fn library_path() -> (PathBuf, bool) {
     if let Some(so) = std::env::var_os("EELSWIMMER_SO") {
-        return PathBuf::from(so);
+        return (PathBuf::from(so), false);
     }
     let fmu = std::env::var_os("EELSWIMMER_FMU")
         .map(PathBuf::from)
@@ -165,13 +166,21 @@ fn library_path() -> PathBuf {
             fmu.display()
         );
     }
-    extract(&fmu)
+    (extract(&fmu), true)
 }
 
 /// The library, loaded once per test process.
 pub fn api() -> &'static Api {
     static API: OnceLock<Api> = OnceLock::new();
-    API.get_or_init(|| Api::load(&library_path()))
+    API.get_or_init(|| {
+        let (path, temporary) = library_path();
+        let api = Api::load(&path);
+        if temporary {
+            // Once mapped, the file is no longer needed (Linux keeps the mapping).
+            let _ = std::fs::remove_dir_all(path.parent().expect("a temporary directory"));
+        }
+        api
+    })
 }
 
 pub fn guid() -> &'static str {
