@@ -21,7 +21,13 @@
 //!   their categories are switched off by name); the other categories follow
 //!   `loggingOn` and fmi2SetDebugLogging.
 //! - FMU states are owned by their instance (freed with it) and looked up by
-//!   handle, so a foreign handle is rejected instead of dereferenced.
+//!   handle, so a foreign handle is rejected instead of dereferenced. They hold
+//!   the FMI-level state (calling-sequence state, time, start and stop time)
+//!   and the model's snapshot, not the logging switches.
+//! - fmi2Reset restores the model and the clock; the logging switches stay as
+//!   the importer last set them.
+//! - fmi2SetupExperiment's tolerance is ignored: the model's own tolerance
+//!   parameters govern its integrator. noSetFMUStatePriorToCurrentPoint is ignored.
 pub mod api;
 pub mod blob;
 mod export;
