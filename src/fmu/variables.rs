@@ -9,6 +9,8 @@ use crate::model::params::{GaitInputs, GaitLaw, Params};
 
 pub const MODEL_IDENTIFIER: &str = "EelSwimmer";
 pub const MODEL_NAME: &str = "EelSwimmer";
+/// One-line description of the model (the crate description in Cargo.toml).
+pub const MODEL_DESCRIPTION: &str = env!("CARGO_PKG_DESCRIPTION");
 /// DefaultExperiment: start, stop and step size, s.
 pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 20.0, 0.01);
 
@@ -416,10 +418,16 @@ pub fn find(var_type: VarType, value_reference: u32) -> Option<&'static Variable
 /// A GUID derived from the content of the table (change the interface, the GUID changes).
 pub fn guid() -> &'static str {
     static GUID: OnceLock<String> = OnceLock::new();
-    GUID.get_or_init(|| {
+    GUID.get_or_init(|| guid_of(TABLE))
+}
+
+/// The GUID of any variable table (the published one is `guid_of(variables())`);
+/// lets tools prove that changing a row changes the GUID.
+pub fn guid_of(table: &[Variable]) -> String {
+    {
         let mut hash = Sha256::new();
         hash.update(MODEL_IDENTIFIER.as_bytes());
-        for v in TABLE {
+        for v in table {
             let row = format!(
                 "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{}\n",
                 v.name,
@@ -446,7 +454,7 @@ pub fn guid() -> &'static str {
             h(8..10),
             h(10..16)
         )
-    })
+    }
 }
 
 #[cfg(test)]

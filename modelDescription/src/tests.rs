@@ -1,0 +1,184 @@
+use super::*;
+use eelswimmer::fmu::variables::{guid, guid_of, start_value, variables};
+
+fn packaged() -> ModelDescription {
+    parse(&model_description_xml()).expect("our own XML parses")
+}
+
+#[test]
+fn table_to_xml_to_parsed_round_trips_exactly() {
+    assert_eq!(packaged(), ModelDescription::of_fmu());
+}
+
+#[test]
+fn parsed_variables_equal_the_table_row_by_row() {
+    let md = packaged();
+    assert_eq!(md.variables.len(), variables().len());
+    for (row, v) in variables().iter().zip(&md.variables) {
+        assert_eq!(v.name, row.name);
+        assert_eq!(v.value_reference, row.value_reference, "{}", row.name);
+        assert_eq!(v.var_type, row.var_type, "{}", row.name);
+        assert_eq!(v.causality, row.causality, "{}", row.name);
+        assert_eq!(v.variability, row.variability, "{}", row.name);
+        assert_eq!(
+            v.unit.as_deref(),
+            row.unit.filter(|_| row.var_type == VarType::Real)
+        );
+        assert_eq!(v.description, row.description);
+        let bounded = row.var_type != VarType::Boolean;
+        assert_eq!(v.min, row.min.filter(|_| bounded), "{}", row.name);
+        assert_eq!(v.max, row.max.filter(|_| bounded), "{}", row.name);
+        match row.causality {
+            Causality::Output => assert_eq!(v.start, None, "{}", row.name),
+            _ => {
+                let start = start_value(row).expect("parameters and inputs have a start");
+                assert_eq!(
+                    v.start.map(f64::to_bits),
+                    Some(start.to_bits()),
+                    "{}",
+                    row.name
+                );
+            }
+        }
+    }
+    assert_eq!(md.guid, guid());
+}
+
+#[test]
+fn initial_follows_the_standard_for_each_causality() {
+    for v in packaged().variables {
+        match v.causality {
+            Causality::Parameter => {
+                assert_eq!(v.initial, Some(Initial::Exact), "{}", v.name);
+                assert!(v.start.is_some(), "{}", v.name);
+            }
+            Causality::Input => {
+                assert_eq!(v.initial, None, "{}", v.name);
+                assert!(v.start.is_some(), "{}", v.name);
+            }
+            Causality::Output => {
+                assert_eq!(v.initial, Some(Initial::Calculated), "{}", v.name);
+                assert_eq!(v.start, None, "{}", v.name);
+            }
+        }
+    }
+}
+
+#[test]
+fn every_output_is_listed_in_outputs_and_initial_unknowns_in_index_order() {
+    let md = packaged();
+    let outputs: Vec<usize> = (1..=md.variables.len())
+        .filter(|&i| md.variables[i - 1].causality == Causality::Output)
+        .collect();
+    assert_eq!(outputs.len(), 30);
+    assert_eq!(md.outputs, outputs);
+    assert_eq!(md.initial_unknowns, outputs);
+}
+
+#[test]
+fn capability_flags_are_exactly_the_declared_ones() {
+    let cs = packaged().co_simulation;
+    assert_eq!(cs.model_identifier, "EelSwimmer");
+    let claimed: Vec<&str> = cs
+        .flags
+        .iter()
+        .filter(|(_, on)| **on)
+        .map(|(k, _)| k.as_str())
+        .collect();
+    let mut expected = CAPABILITIES_TRUE.to_vec();
+    expected.sort();
+    assert_eq!(claimed, expected);
+    assert_eq!(
+        cs.flags.len(),
+        CAPABILITIES_TRUE.len() + CAPABILITIES_FALSE.len()
+    );
+}
+
+#[test]
+fn header_defaults_and_units_are_declared() {
+    let md = packaged();
+    assert_eq!(md.fmi_version, "2.0");
+    assert_eq!(md.variable_naming_convention, "structured");
+    assert_eq!(
+        md.default_experiment,
+        DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 20.0,
+            step_size: 0.01
+        }
+    );
+    let watt = md.units.iter().find(|u| u.name == "W").unwrap();
+    assert_eq!((watt.kg, watt.m, watt.s, watt.rad), (1, 2, -3, 0));
+    for v in &md.variables {
+        if let Some(u) = &v.unit {
+            assert!(
+                md.units.iter().any(|d| &d.name == u),
+                "{}: unit {u}",
+                v.name
+            );
+        }
+    }
+    assert_eq!(
+        md.log_categories.len(),
+        eelswimmer::fmu::variables::LOG_CATEGORIES.len()
+    );
+}
+
+#[test]
+fn xml_is_reproducible_and_carries_no_timestamp() {
+    let a = model_description_xml();
+    assert_eq!(a, model_description_xml());
+    assert!(!a.contains("generationDateAndTime"));
+}
+
+#[test]
+fn changing_one_row_changes_the_guid_and_the_xml() {
+    let mut rows = variables().to_vec();
+    assert_eq!(guid_of(&rows), guid());
+    let row = rows
+        .iter_mut()
+        .find(|v| v.name == "gait.amplitude")
+        .unwrap();
+    row.max = Some(0.6);
+    let changed = guid_of(&rows);
+    assert_ne!(changed, guid());
+    let md = parse(&ModelDescription::from_table(&rows, &changed).to_xml()).unwrap();
+    assert_eq!(md.guid, changed);
+    assert_eq!(md.variable("gait.amplitude").unwrap().max, Some(0.6));
+}
+
+#[test]
+fn real_text_parses_back_to_the_same_bits() {
+    for x in [
+        0.0,
+        1.0,
+        -0.5,
+        1e-9,
+        1e-16,
+        5e5,
+        1e12,
+        1.0 / 0.75,
+        0.036,
+        1.98,
+        -1e6,
+    ] {
+        let s = writer::real(x);
+        assert_eq!(
+            s.parse::<f64>().unwrap().to_bits(),
+            x.to_bits(),
+            "{x} -> {s}"
+        );
+    }
+    assert_eq!(writer::real(1e-9), "1e-9");
+    assert_eq!(writer::real(1000.0), "1000");
+}
+
+#[test]
+fn malformed_value_reference_is_an_error_naming_the_attribute() {
+    let xml = model_description_xml().replacen("valueReference=\"1\"", "valueReference=\"x\"", 1);
+    let err = parse(&xml).unwrap_err().to_string();
+    assert!(
+        err.contains("valueReference") && err.contains("\"x\""),
+        "{err}"
+    );
+}
