@@ -1,0 +1,108 @@
+//! documentation/index.html: what the model is, every variable (generated from the
+//! same description as the XML, so the page cannot disagree with it), how to drive it.
+use model_description::{ModelDescription, ScalarVariable, VarType};
+use quick_xml::escape::escape;
+
+use model_description::rules::{causality_str, variability_str};
+
+pub fn index_html(md: &ModelDescription) -> String {
+    let d = &md.default_experiment;
+    let mut html = String::new();
+    html.push_str(&format!(
+        r#"<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>{name} FMU</title>
+<style>
+body {{ font-family: sans-serif; max-width: 70em; margin: 2em auto; line-height: 1.4; }}
+table {{ border-collapse: collapse; font-size: 90%; }}
+td, th {{ border: 1px solid #aaa; padding: 2px 6px; text-align: left; }}
+code, pre {{ background: #f4f4f4; }}
+</style>
+</head>
+<body>
+<h1>{name}: a self-propelled eel-like swimmer</h1>
+<p>{description}.</p>
+<p>The body is a 1&nbsp;m eel-like beam with elliptic cross-sections whose curvature is
+imposed by the gait (a travelling wave); the head motion (position, heading,
+speed) results from the Newton-Euler dynamics of the body under the reactive fluid
+forces of Lighthill's large-amplitude elongated-body theory (Lighthill 1960, 1969),
+extended with viscous drag and friction and a nose added-mass force, in the plane.
+It follows the simplified model of "Self-propelled eel-like body dynamics: simplified
+model and optimisation of laws of deformation" (FIV 2008, Flow-Induced Vibration
+conference); see Boyer et al. (2007) cited there for the full model.</p>
+
+<h2>How to drive it</h2>
+<ul>
+<li>FMI 2.0 Co-Simulation, modelIdentifier <code>{id}</code>, GUID <code>{guid}</code>.
+Default experiment: start {start} s, stop {stop} s, communication step {step} s.</li>
+<li>Parameters (causality <code>parameter</code>) are set after instantiation and
+during initialisation; the <code>tunable</code> ones may also change at communication
+points.</li>
+<li>Inputs (the gait: amplitude, curvature amplitude, envelope growth, wavelength,
+frequency, turning curvature) are set at any communication point (and before
+initialisation) and held over the next step; the body follows them through a
+first-order filter of time constant <code>gait.time_constant</code>.</li>
+<li>Values outside a variable's min/max, NaN and infinities are refused
+(<code>fmi2Error</code>, nothing changed, a log message names the variable).</li>
+<li>Variable communication step sizes, <code>fmi2GetFMUstate</code> /
+<code>fmi2SetFMUstate</code> and state serialisation are supported.</li>
+<li>Outputs named <code>cycle.*</code> are 0 until the first gait cycle completes.</li>
+</ul>
+
+<h2>Example (Python, fmpy)</h2>
+<pre>
+import numpy as np
+from fmpy import simulate_fmu
+
+# at t = 5 s: slower beat and a turn to the left (a repeated time makes a step)
+signals = np.array([(0.0, 4 / 3, 0.0), (5.0, 4 / 3, 0.0), (5.0, 1.0, 0.5), (20.0, 1.0, 0.5)],
+                   dtype=[("time", np.float64), ("gait.frequency", np.float64),
+                          ("gait.turn_curvature", np.float64)])
+result = simulate_fmu("EelSwimmer.fmu", stop_time=20.0, output_interval=0.01,
+                      input=signals, output=["head.x", "head.y", "cycle.mean_speed"])
+print(result["head.x"][-1], result["cycle.mean_speed"][-1])
+</pre>
+<p>fmpy interpolates Real inputs linearly between rows; a time given twice makes
+a jump, as above.</p>
+
+<h2>Variables</h2>
+<table>
+<tr><th>#</th><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>
+"#,
+        name = escape(md.model_name.as_str()),
+        description = escape(md.description.as_str()),
+        id = escape(md.co_simulation.model_identifier.as_str()),
+        guid = escape(md.guid.as_str()),
+        start = d.start_time,
+        stop = d.stop_time,
+        step = d.step_size,
+    ));
+    for (i, v) in md.variables.iter().enumerate() {
+        html.push_str(&row(i + 1, v));
+    }
+    html.push_str("</table>\n</body>\n</html>\n");
+    html
+}
+
+fn row(index: usize, v: &ScalarVariable) -> String {
+    let value = |x: Option<f64>| match (x, v.var_type) {
+        (None, _) => String::new(),
+        (Some(x), VarType::Boolean) => (x != 0.0).to_string(),
+        (Some(x), _) => format!("{x}"),
+    };
+    format!(
+        "<tr><td>{index}</td><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+        escape(v.name.as_str()),
+        v.value_reference,
+        v.var_type,
+        causality_str(v.causality),
+        variability_str(v.variability),
+        escape(v.unit.as_deref().unwrap_or("")),
+        value(v.start),
+        value(v.min),
+        value(v.max),
+        escape(v.description.as_str()),
+    )
+}

@@ -1,0 +1,43 @@
+//! Builds and packages EelSwimmer.fmu (fmu-interface.md, "Archive") and runs it.
+//!
+//! - [`cdylib`]: `cargo build --release -p eelswimmer --lib`.
+//! - [`archive`]: the reproducible zip.
+//! - [`docs`]: documentation/index.html from the variable table.
+//! - [`runner`]: loads a packaged FMU and drives it through the C API.
+pub mod archive;
+pub mod cdylib;
+pub mod docs;
+pub mod runner;
+
+use std::path::{Path, PathBuf};
+
+use model_description::ModelDescription;
+
+/// Where `cargo run -p fmu-build` writes the FMU (importer tests look there too).
+pub fn default_fmu_path() -> PathBuf {
+    cdylib::target_dir().join("fmu").join("EelSwimmer.fmu")
+}
+
+/// The .fmu bytes for a given shared library: the modelDescription.xml and the
+/// documentation both come from the variable table.
+pub fn fmu_bytes(shared_library: &[u8]) -> Result<Vec<u8>, String> {
+    let md = ModelDescription::of_fmu();
+    let contents = archive::Contents {
+        model_description: &md.to_xml(),
+        shared_library,
+        documentation: &docs::index_html(&md),
+    };
+    archive::package(&contents).map_err(|e| format!("zip: {e}"))
+}
+
+/// Builds the library in release and writes the .fmu to `out`; returns its bytes.
+pub fn build_and_package(out: &Path) -> Result<Vec<u8>, String> {
+    let so_path = cdylib::build_release_cdylib()?;
+    let so = std::fs::read(&so_path).map_err(|e| format!("{}: {e}", so_path.display()))?;
+    let fmu = fmu_bytes(&so)?;
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    std::fs::write(out, &fmu).map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(fmu)
+}
