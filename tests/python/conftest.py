@@ -23,9 +23,12 @@ def fmu_path() -> str:
 
 @pytest.fixture(scope="session")
 def eel_binary() -> Path:
-    """The release `eel` binary, built here if needed (cargo's cache makes it cheap)."""
+    """The release `eel` binary. Built by the same command scripts/test.sh runs before
+    pytest (a no-op then): building `-p eel` alone would resolve features differently
+    and rebuild the workspace's release artifacts back and forth."""
     cargo = os.environ.get("CARGO", "cargo")
-    subprocess.run([cargo, "build", "--release", "-p", "eel", "--bin", "eel"], cwd=ROOT, check=True)
+    subprocess.run([cargo, "test", "--workspace", "--release", "--no-run"], cwd=ROOT, check=True,
+                   stdout=subprocess.DEVNULL)
     return _target_dir() / "release" / "eel"
 
 
