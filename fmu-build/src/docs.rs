@@ -56,7 +56,7 @@ first-order filter of time constant <code>gait.time_constant</code>.</li>
 import numpy as np
 from fmpy import simulate_fmu
 
-# at t = 5 s: slower beat and a turn to the left (a repeated time makes a step)
+# at t = 5 s: slower beat and a turn (a repeated time makes a step)
 signals = np.array([(0.0, 4 / 3, 0.0), (5.0, 4 / 3, 0.0), (5.0, 1.0, 0.5), (20.0, 1.0, 0.5)],
                    dtype=[("time", np.float64), ("gait.frequency", np.float64),
                           ("gait.turn_curvature", np.float64)])
