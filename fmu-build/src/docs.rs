@@ -1,6 +1,6 @@
 //! documentation/index.html: what the model is, every variable (generated from the
 //! same description as the XML, so the page cannot disagree with it), how to drive it.
-use model_description::{ModelDescription, ScalarVariable, VarType};
+use model_description::{ModelDescription, ScalarVariable, VarType, format_real};
 use quick_xml::escape::escape;
 
 use model_description::rules::{causality_str, variability_str};
@@ -43,7 +43,9 @@ points.</li>
 <li>Inputs (the gait: amplitude, curvature amplitude, envelope growth, wavelength,
 frequency, turning curvature) are set at any communication point (and before
 initialisation) and held over the next step; the body follows them through a
-first-order filter of time constant <code>gait.time_constant</code>.</li>
+critically damped second-order filter of time constant <code>gait.time_constant</code>,
+so the shape never jumps, but accelerations, powers and bending moments respond at
+once.</li>
 <li>Values outside a variable's min/max, NaN and infinities are refused
 (<code>fmi2Error</code>, nothing changed, a log message names the variable).</li>
 <li>Variable communication step sizes, <code>fmi2GetFMUstate</code> /
@@ -90,7 +92,7 @@ fn row(index: usize, v: &ScalarVariable) -> String {
     let value = |x: Option<f64>| match (x, v.var_type) {
         (None, _) => String::new(),
         (Some(x), VarType::Boolean) => (x != 0.0).to_string(),
-        (Some(x), _) => format!("{x}"),
+        (Some(x), _) => format_real(x),
     };
     format!(
         "<tr><td>{index}</td><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",

@@ -14,6 +14,7 @@ use std::collections::BTreeMap;
 pub use eelswimmer::fmu::variables::{Causality, VarType, Variability};
 pub use reader::{ReadError, parse, read_file};
 pub use rules::Initial;
+pub use writer::real as format_real;
 
 use eelswimmer::fmu::variables::{self as table, Variable};
 

@@ -175,7 +175,7 @@ fn value_text(t: VarType, x: f64) -> String {
 
 /// Shortest text that parses back to the same f64; exponent form for very small or
 /// large magnitudes so that 1e-9 does not become 0.000000001.
-pub(crate) fn real(x: f64) -> String {
+pub fn real(x: f64) -> String {
     let a = x.abs();
     if a != 0.0 && !(1e-3..1e7).contains(&a) {
         format!("{x:e}")

@@ -424,37 +424,34 @@ pub fn guid() -> &'static str {
 /// The GUID of any variable table (the published one is `guid_of(variables())`);
 /// lets tools prove that changing a row changes the GUID.
 pub fn guid_of(table: &[Variable]) -> String {
-    {
-        let mut hash = Sha256::new();
-        hash.update(MODEL_IDENTIFIER.as_bytes());
-        for v in table {
-            let row = format!(
-                "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{}\n",
-                v.name,
-                v.value_reference,
-                v.var_type,
-                v.causality,
-                v.variability,
-                start_value(v).map(f64::to_bits),
-                v.unit,
-                v.min.map(f64::to_bits),
-                v.max.map(f64::to_bits),
-                v.description
-            );
-            hash.update(row.as_bytes());
-        }
-        let d = hash.finalize();
-        let h =
-            |r: std::ops::Range<usize>| d[r].iter().map(|b| format!("{b:02x}")).collect::<String>();
-        format!(
-            "{{{}-{}-{}-{}-{}}}",
-            h(0..4),
-            h(4..6),
-            h(6..8),
-            h(8..10),
-            h(10..16)
-        )
+    let mut hash = Sha256::new();
+    hash.update(MODEL_IDENTIFIER.as_bytes());
+    for v in table {
+        let row = format!(
+            "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{}\n",
+            v.name,
+            v.value_reference,
+            v.var_type,
+            v.causality,
+            v.variability,
+            start_value(v).map(f64::to_bits),
+            v.unit,
+            v.min.map(f64::to_bits),
+            v.max.map(f64::to_bits),
+            v.description
+        );
+        hash.update(row.as_bytes());
     }
+    let d = hash.finalize();
+    let h = |r: std::ops::Range<usize>| d[r].iter().map(|b| format!("{b:02x}")).collect::<String>();
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        h(0..4),
+        h(4..6),
+        h(6..8),
+        h(8..10),
+        h(10..16)
+    )
 }
 
 #[cfg(test)]
