@@ -215,7 +215,9 @@ impl CoSimModel for EelFmu {
     }
 
     fn do_step(&mut self, _from: f64, to: f64) -> Result<Vec<String>, StepFailure> {
-        let swimmer = self.swimmer.as_mut().expect("initialised before stepping");
+        let Some(swimmer) = self.swimmer.as_mut().filter(|_| self.initialized) else {
+            return Err(StepFailure::Error("the model is not initialised".into()));
+        };
         let cycles_before = swimmer.outputs().cycle_count;
         let result = swimmer.advance_to(to - self.start_time);
         let swimmer = self.swimmer.as_ref().expect("initialised");
@@ -266,5 +268,45 @@ impl CoSimModel for EelFmu {
         self.inputs = s.inputs;
         self.start_time = s.start_time;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi2::logger::Category;
+
+    #[test]
+    fn every_category_the_fmi_layer_writes_is_declared() {
+        for c in Category::ALL {
+            assert!(
+                variables::LOG_CATEGORIES
+                    .iter()
+                    .any(|(n, _)| *n == c.name()),
+                "{} not in LOG_CATEGORIES",
+                c.name()
+            );
+        }
+    }
+
+    #[test]
+    fn a_refused_batch_changes_nothing_even_after_valid_entries() {
+        let mut m = EelFmu::new();
+        let amplitude = variables::variables()
+            .iter()
+            .find(|v| v.name == "gait.amplitude")
+            .unwrap()
+            .value_reference;
+        let e = m
+            .set(
+                Phase::Instantiated,
+                ValueType::Real,
+                &[1, amplitude],
+                &[2.0, 9.0],
+            )
+            .unwrap_err();
+        assert!(e.contains("gait.amplitude") && e.contains('9'), "{e}");
+        assert_eq!(m.params, Params::default());
+        assert_eq!(m.inputs, GaitInputs::default());
     }
 }
