@@ -9,6 +9,8 @@ use crate::model::params::{GaitInputs, GaitLaw, Params};
 
 pub const MODEL_IDENTIFIER: &str = "EelSwimmer";
 pub const MODEL_NAME: &str = "EelSwimmer";
+/// One-line description of the model (the crate description in Cargo.toml).
+pub const MODEL_DESCRIPTION: &str = env!("CARGO_PKG_DESCRIPTION");
 /// DefaultExperiment: start, stop and step size, s.
 pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 20.0, 0.01);
 
@@ -416,37 +418,40 @@ pub fn find(var_type: VarType, value_reference: u32) -> Option<&'static Variable
 /// A GUID derived from the content of the table (change the interface, the GUID changes).
 pub fn guid() -> &'static str {
     static GUID: OnceLock<String> = OnceLock::new();
-    GUID.get_or_init(|| {
-        let mut hash = Sha256::new();
-        hash.update(MODEL_IDENTIFIER.as_bytes());
-        for v in TABLE {
-            let row = format!(
-                "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{}\n",
-                v.name,
-                v.value_reference,
-                v.var_type,
-                v.causality,
-                v.variability,
-                start_value(v).map(f64::to_bits),
-                v.unit,
-                v.min.map(f64::to_bits),
-                v.max.map(f64::to_bits),
-                v.description
-            );
-            hash.update(row.as_bytes());
-        }
-        let d = hash.finalize();
-        let h =
-            |r: std::ops::Range<usize>| d[r].iter().map(|b| format!("{b:02x}")).collect::<String>();
-        format!(
-            "{{{}-{}-{}-{}-{}}}",
-            h(0..4),
-            h(4..6),
-            h(6..8),
-            h(8..10),
-            h(10..16)
-        )
-    })
+    GUID.get_or_init(|| guid_of(TABLE))
+}
+
+/// The GUID of any variable table (the published one is `guid_of(variables())`);
+/// lets tools prove that changing a row changes the GUID.
+pub fn guid_of(table: &[Variable]) -> String {
+    let mut hash = Sha256::new();
+    hash.update(MODEL_IDENTIFIER.as_bytes());
+    for v in table {
+        let row = format!(
+            "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{}\n",
+            v.name,
+            v.value_reference,
+            v.var_type,
+            v.causality,
+            v.variability,
+            start_value(v).map(f64::to_bits),
+            v.unit,
+            v.min.map(f64::to_bits),
+            v.max.map(f64::to_bits),
+            v.description
+        );
+        hash.update(row.as_bytes());
+    }
+    let d = hash.finalize();
+    let h = |r: std::ops::Range<usize>| d[r].iter().map(|b| format!("{b:02x}")).collect::<String>();
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        h(0..4),
+        h(4..6),
+        h(6..8),
+        h(8..10),
+        h(10..16)
+    )
 }
 
 #[cfg(test)]
