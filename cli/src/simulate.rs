@@ -15,8 +15,8 @@ use crate::plot::{self, SwimTrace};
 const AFTER_HELP: &str = "\
 How the run is driven: the swimmer is advanced with Swimmer::advance_to to every
 communication point t_k = k * interval (computed as k as f64 * interval, never
-accumulated). At each t_k the [[schedule]] inputs due at t_k are set first, then
-the outputs are recorded, then the next step starts. This is what an FMI 2.0
+accumulated). At each t_k the outputs are recorded first, then the [[schedule]]
+inputs due at t_k are set, then the next step starts. This is what an FMI 2.0
 co-simulation master (e.g. fmpy) does with communication step size = interval, so
 the CSV can be compared with the FMU's results bit for bit. Schedule times must
 therefore be multiples of the interval.
@@ -107,13 +107,15 @@ pub fn run(args: SimulateArgs) -> Result<()> {
                 .with_context(|| format!("the run stopped at t = {} s", swimmer.time()))?;
             progress.inc(1);
         }
-        while let Some(Switch { inputs, .. }) = pending.next_if(|s| s.step == k) {
-            swimmer.set_inputs(*inputs)?;
-        }
+        // Record, then switch: a master reads the outputs a step returned before it
+        // sets the inputs of the next one.
         if let Some(csv) = csv.as_mut() {
             csv.write(swimmer.outputs())?;
         }
         trace.record(&swimmer, outline_steps.contains(&k));
+        while let Some(Switch { inputs, .. }) = pending.next_if(|s| s.step == k) {
+            swimmer.set_inputs(*inputs)?;
+        }
     }
     progress.finish_and_clear();
     if let Some(csv) = csv {

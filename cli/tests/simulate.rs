@@ -313,13 +313,14 @@ fn csv_equals_a_direct_swimmer_run_with_the_same_schedule_bit_for_bit() {
         if k > 0 {
             swimmer.advance_to(k as f64 * interval).unwrap();
         }
-        for (_, inputs) in schedule.iter().filter(|(step, _)| *step == k) {
-            swimmer.set_inputs(*inputs).unwrap();
-        }
+        // A master records the outputs a step returned, then sets the next inputs.
         let o = swimmer.outputs();
         assert_eq!(row[0].to_bits(), o.time.to_bits(), "time at row {k}");
         for (i, (name, get)) in getters.iter().enumerate() {
             assert_eq!(row[i + 1].to_bits(), get(o).to_bits(), "{name} at row {k}");
+        }
+        for (_, inputs) in schedule.iter().filter(|(step, _)| *step == k) {
+            swimmer.set_inputs(*inputs).unwrap();
         }
     }
 }

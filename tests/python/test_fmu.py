@@ -81,34 +81,6 @@ def _assert_close(a, b, scale, what):
     assert np.max(np.abs(np.asarray(a, dtype=np.float64) - b)) <= 1e-9 * max(scale, 1e-300), what
 
 
-def _outputs_right_after_switch(fmu_path, output_names, t_switch, interval):
-    """Drive the FMU by hand the way fmpy does up to t_switch, set the new inputs
-    there and read every output: the values at t_switch once the inputs have changed."""
-    from fmpy.fmi2 import FMU2Slave
-
-    md = read_model_description(fmu_path)
-    by_name = {v.name: v for v in md.modelVariables}
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu_path),
-                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="switch")
-    fmu.instantiate()
-    fmu.setupExperiment(startTime=0.0)
-    fmu.enterInitializationMode()
-    fmu.exitInitializationMode()
-    for k in range(round(t_switch / interval)):
-        t = k * interval
-        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=(k + 1) * interval - t)
-    fmu.setReal([by_name["gait.frequency"].valueReference, by_name["gait.turn_curvature"].valueReference],
-                [1.0, 0.5])
-    values = []
-    for name in output_names:
-        v = by_name[name]
-        get = fmu.getInteger if v.type == "Integer" else fmu.getReal
-        values.append(float(get([v.valueReference])[0]))
-    fmu.terminate()
-    fmu.freeInstance()
-    return np.array(values)
-
-
 def test_fmu_matches_eel_simulate_with_the_same_schedule(fmu_path, eel_binary, output_names, tmp_path):
     stop, interval, t_switch = 10.0, 0.01, 5.0
     header, cli = _run_eel(eel_binary, tmp_path, stop, interval)
@@ -117,17 +89,12 @@ def test_fmu_matches_eel_simulate_with_the_same_schedule(fmu_path, eel_binary, o
                        output=output_names)
     assert len(fmu) == len(cli) == round(stop / interval) + 1
     np.testing.assert_array_equal(fmu["time"], cli[:, 0])
-    # fmpy records the outputs at t_k when the step ending there returns, before it
-    # applies the inputs due at t_k; `eel simulate` records them after applying the
-    # inputs. The two agree at every other point; at the switch the CLI row is
-    # compared with the FMU's outputs read right after the new inputs are set.
-    switch_row = int(np.flatnonzero(cli[:, 0] == t_switch)[0])
-    others = np.arange(len(cli)) != switch_row
-    after_switch = _outputs_right_after_switch(fmu_path, output_names, t_switch, interval)
+    # Both record the outputs at t_k when the step ending there returns, then apply
+    # the inputs due at t_k, so every row is comparable, the switch at t_switch included.
+    assert t_switch in cli[:, 0]
     for j, name in enumerate(output_names, start=1):
         scale = np.max(np.abs(cli[:, j]))
-        _assert_close(np.asarray(fmu[name])[others], cli[others, j], scale, name)
-        _assert_close(after_switch[j - 1], cli[switch_row, j], scale, f"{name} at t = {t_switch}")
+        _assert_close(np.asarray(fmu[name]), cli[:, j], scale, name)
 
 
 def _outputs_table(result, names):
