@@ -1,0 +1,35 @@
+//! Simulated seconds per wall second of the paper's initial gait at default
+//! settings (N = 100, rel_tol 1e-6, max step 0.05 s), best of 5 runs of 100 s:
+//! `cargo run --release --example speed [cells]`.
+use eelswimmer::{GaitInputs, Params, Swimmer};
+use std::time::Instant;
+
+fn main() {
+    let cells = std::env::args()
+        .nth(1)
+        .map_or(100, |a| a.parse().expect("a number of cells"));
+    let mut params = Params::default();
+    params.solver.cells = cells;
+    for (label, interval) in [
+        ("one call", 100.0),
+        ("0.5 s steps", 0.5),
+        ("10 ms steps", 0.01),
+    ] {
+        let best = (0..5)
+            .map(|_| {
+                let mut s = Swimmer::new(params.clone(), GaitInputs::default()).expect("valid");
+                let start = Instant::now();
+                let steps = (100.0 / interval) as usize;
+                for k in 1..=steps {
+                    s.advance_to(k as f64 * interval).expect("integrates");
+                }
+                start.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min);
+        println!(
+            "N = {cells}, {label:12}: {:7.0} simulated s per wall s ({:.1} ms per 100 s)",
+            100.0 / best,
+            best * 1e3
+        );
+    }
+}
