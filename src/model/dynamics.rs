@@ -103,6 +103,8 @@ pub struct Dynamics {
     pub law: GaitLaw,
     pub time_constant: f64,
     pub work: Workspace,
+    /// Scratch for shapes evaluated between steps (the cycle tracker's tail samples).
+    tail_shape: Shape,
 }
 
 /// The nose's frame and velocity components.
@@ -122,6 +124,7 @@ impl Dynamics {
         );
         Dynamics {
             work: Workspace::with_cells(geom.cells),
+            tail_shape: Shape::with_cells(geom.cells),
             resistance: Resistance::new(&params.fluid, &params.hydro),
             law: params.gait.law,
             time_constant: params.gait.time_constant,
@@ -152,20 +155,35 @@ impl Dynamics {
         )
     }
 
-    /// The shape and world kinematics at state y (spec sections 3, 4), into the workspace.
-    pub fn kinematics(&mut self, y: &State, targets: &[f64; N_FILTERS]) -> HeadState {
+    /// kappa, phi_s and xi at state y (spec sections 3, 4), into `shape`.
+    fn integrate_shape(&self, y: &State, targets: &[f64; N_FILTERS], shape: &mut Shape) {
         let gait = self.gait_jets(y, targets);
-        let shape = &mut self.work.shape;
         gait.curvature_along(self.geom.x_mid[0], self.geom.h, &mut shape.kappa);
         shape.integrate(&self.geom);
+    }
+
+    /// The shape and world kinematics at state y (spec sections 3, 4), into the workspace.
+    pub fn kinematics(&mut self, y: &State, targets: &[f64; N_FILTERS]) -> HeadState {
+        let mut shape = std::mem::take(&mut self.work.shape);
+        self.integrate_shape(y, targets, &mut shape);
+        self.work.shape = shape;
         let head = Self::head_state(y);
-        world_kinematics(
-            &head,
-            &self.work.shape,
-            &mut self.work.cells,
-            &mut self.work.nodes,
-        );
+        let w = &mut self.work;
+        world_kinematics(&head, &w.shape, &mut w.cells, &mut w.nodes);
         head
+    }
+
+    /// World position of the tail tip at state y, m: the shape only, in a buffer of
+    /// its own, so that the workspace keeps the last evaluation.
+    pub fn tail_position(&mut self, y: &State, targets: &[f64; N_FILTERS]) -> Vec2 {
+        let mut shape = std::mem::take(&mut self.tail_shape);
+        self.integrate_shape(y, targets, &mut shape);
+        let head = Self::head_state(y);
+        let n = self.geom.cells;
+        let (c, s) = (head.theta0.cos(), head.theta0.sin());
+        let (x, y) = (shape.xi_x[n].v, shape.xi_y[n].v);
+        self.tail_shape = shape;
+        add(head.r0, [c * x - s * y, s * x + c * y])
     }
 
     /// State derivative and the evaluation's loads and powers.

@@ -140,14 +140,16 @@ impl Dopri5 {
     }
 
     /// Integrates from *t to t_end, calling `on_step` after every accepted step.
-    /// `derivative` must be f(*t, *y) (the caller usually has it already).
-    /// On error, *t and *y hold the last accepted step.
+    /// `derivative` must be f(*t, *y) (the caller usually has it already); it is
+    /// updated along with *t and *y. In a successful advance the last call of
+    /// `sys.derivative` is the one at the final (t, y).
+    /// On error, *t, *y and `derivative` hold the last accepted step.
     pub fn advance<S: OdeSystem>(
         &mut self,
         sys: &mut S,
         t: &mut f64,
         y: &mut State,
-        derivative: &State,
+        derivative: &mut State,
         t_end: f64,
         mut on_step: impl FnMut(&mut S, &DenseStep),
     ) -> Result<(), ModelError> {
@@ -162,7 +164,7 @@ impl Dopri5 {
             return Ok(());
         }
         let step_limit = 100_000 + (10.0 * span / self.max_step).min(1e8) as usize;
-        let mut k1 = *derivative;
+        let k1 = derivative;
         let mut steps = 0usize;
         let mut h = self.next_step.min(self.max_step);
         let mut rejected_last = false;
@@ -184,14 +186,14 @@ impl Dopri5 {
                     step: h_try,
                 });
             }
-            let trial = self.trial(sys, *t, y, &k1, h_try);
+            let trial = self.trial(sys, *t, y, k1, h_try);
             let norm = self.error_norm(y, &trial.y1, &trial.error);
             if norm <= 1.0 {
                 let t1 = if last { t_end } else { *t + h_try };
                 let dense = DenseStep::new(*t, t1, y, &trial, h_try);
                 *t = t1;
                 *y = trial.y1;
-                k1 = trial.k[6];
+                *k1 = trial.k[6];
                 self.accepted_steps += 1;
                 on_step(sys, &dense);
                 let factor = (SAFETY * norm.powf(-0.2)).clamp(MIN_SHRINK, MAX_GROWTH);
@@ -328,7 +330,7 @@ mod tests {
         let mut k1 = [0.0; LEN];
         ode.derivative(t, &y, &mut k1);
         integ
-            .advance(&mut ode, &mut t, &mut y, &k1, end, |_, step| {
+            .advance(&mut ode, &mut t, &mut y, &mut k1, end, |_, step| {
                 let tm = 0.5 * (step.t0 + step.t1);
                 let exact = (-tm).exp();
                 worst_dense = worst_dense.max((step.component_at(0, tm) - exact).abs());
@@ -354,7 +356,7 @@ mod tests {
         let mut k1 = [0.0; LEN];
         ode.derivative(t, &y, &mut k1);
         let err = integ
-            .advance(&mut ode, &mut t, &mut y, &k1, 1.0, |_, _| {})
+            .advance(&mut ode, &mut t, &mut y, &mut k1, 1.0, |_, _| {})
             .unwrap_err();
         assert!(
             matches!(err, ModelError::NonFiniteState { time } if time == t),
@@ -373,7 +375,7 @@ mod tests {
         let mut integ = Dopri5::new(1e-6, 1e-9, 0.05);
         let (mut t, mut y) = (1.0, [1.0; LEN]);
         assert!(matches!(
-            integ.advance(&mut ode, &mut t, &mut y, &[0.0; LEN], 0.5, |_, _| {}),
+            integ.advance(&mut ode, &mut t, &mut y, &mut [0.0; LEN], 0.5, |_, _| {}),
             Err(ModelError::TimeGoesBackwards { .. })
         ));
         assert_eq!((t, y), (1.0, [1.0; LEN]));

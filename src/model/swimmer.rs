@@ -21,21 +21,27 @@ pub const SNAPSHOT_VERSION: u32 = 1;
 struct HeldInputs<'a> {
     dynamics: &'a mut Dynamics,
     targets: [f64; N_FILTERS],
+    /// The loads and powers of the latest evaluation, whose buffers the workspace holds.
+    latest: Option<Evaluation>,
 }
 
 impl OdeSystem for HeldInputs<'_> {
     fn derivative(&mut self, _t: f64, y: &State, dy: &mut State) {
-        self.dynamics.evaluate(y, &self.targets, dy);
+        self.latest = Some(self.dynamics.evaluate(y, &self.targets, dy));
     }
 }
 
 impl HeldInputs<'_> {
+    fn new(dynamics: &mut Dynamics, targets: [f64; N_FILTERS]) -> HeldInputs<'_> {
+        HeldInputs {
+            dynamics,
+            targets,
+            latest: None,
+        }
+    }
+
     fn tail_position(&mut self, y: &State) -> Vec2 {
-        let head = self.dynamics.kinematics(y, &self.targets);
-        add(
-            head.r0,
-            self.dynamics.work.nodes[self.dynamics.geom.cells].d,
-        )
+        self.dynamics.tail_position(y, &self.targets)
     }
 }
 
@@ -97,11 +103,7 @@ impl Swimmer {
         let y = initial_state(&params, &inputs);
         let mut dynamics = Dynamics::new(&params);
         let targets = inputs.to_array();
-        let tail = HeldInputs {
-            dynamics: &mut dynamics,
-            targets,
-        }
-        .tail_position(&y);
+        let tail = dynamics.tail_position(&y, &targets);
         let s = &params.solver;
         let mut swimmer = Swimmer {
             integrator: Dopri5::new(s.rel_tol, s.abs_tol, s.max_step),
@@ -171,13 +173,10 @@ impl Swimmer {
                 reason: "must be finite",
             });
         }
-        let mut sys = HeldInputs {
-            dynamics: &mut self.dynamics,
-            targets: self.inputs.to_array(),
-        };
+        let mut sys = HeldInputs::new(&mut self.dynamics, self.inputs.to_array());
         let tracker = &mut self.tracker;
         let mut phase0 = self.y[state::PHASE];
-        let (time, y, k1) = (&mut self.time, &mut self.y, &self.derivative);
+        let (time, y, k1) = (&mut self.time, &mut self.y, &mut self.derivative);
         let result = self
             .integrator
             .advance(&mut sys, time, y, k1, t_end, |sys, step| {
@@ -188,7 +187,14 @@ impl Swimmer {
                 }
                 phase0 = step.y1[state::PHASE];
             });
-        self.refresh();
+        match (&result, sys.latest) {
+            // The last evaluation was at the final state: its buffers are the outputs'.
+            (Ok(()), Some(latest)) => self.observe(latest),
+            // Nothing was integrated: nothing changed.
+            (Ok(()), None) => {}
+            // The last evaluation was a refused trial: evaluate the kept state afresh.
+            (Err(_), _) => self.refresh(),
+        }
         result
     }
 
@@ -330,12 +336,18 @@ impl Swimmer {
         Ok(())
     }
 
-    /// Recomputes the outputs and diagnostics at the current state.
+    /// Recomputes the derivative, outputs and diagnostics at the current state.
     fn refresh(&mut self) {
         let targets = self.inputs.to_array();
         let evaluation = self
             .dynamics
             .evaluate(&self.y, &targets, &mut self.derivative);
+        self.observe(evaluation);
+    }
+
+    /// Outputs and diagnostics from an evaluation at the current state, whose
+    /// buffers the workspace still holds.
+    fn observe(&mut self, evaluation: Evaluation) {
         let head = Dynamics::head_state(&self.y);
         let (impulse, angular_impulse) = self.dynamics.impulse(&head);
         let w = &self.dynamics.work;
