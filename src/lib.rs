@@ -5,5 +5,6 @@
 //! - [`fmi2`]: the generic FMI 2.0 co-simulation C API (no fish knowledge).
 pub mod fmu;
 pub mod model;
+pub mod optimize;
 
 pub use model::{GaitInputs, ModelError, Outputs, Params, Swimmer};
