@@ -7,4 +7,4 @@ pub mod fmu;
 pub mod model;
 pub mod optimize;
 
-pub use model::{GaitInputs, ModelError, Outputs, Params, Swimmer};
+pub use model::{GaitInputs, GaitLaw, ModelError, Outputs, Params, Swimmer};
