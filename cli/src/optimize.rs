@@ -373,3 +373,133 @@ fn draw_shapes(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Command {
+        #[command(flatten)]
+        args: OptimizeArgs,
+    }
+
+    fn parse(flags: &[&str]) -> Result<OptimizeArgs, clap::Error> {
+        let argv = std::iter::once("optimize").chain(flags.iter().copied());
+        Command::try_parse_from(argv).map(|c| c.args)
+    }
+
+    #[test]
+    fn no_flags_mean_the_papers_problem_and_budget() {
+        let s = settings(&parse(&[]).unwrap());
+        assert_eq!(s.bounds, Bounds::default());
+        assert_eq!(s.initial, Design::PAPER_INITIAL);
+        assert_eq!(s.cost, Cost::Efficiency);
+        assert_eq!((s.genetic.population, s.genetic.generations), (24, 20));
+        assert_eq!(s.evaluation.params.solver.cells, 100);
+        assert_eq!(s.evaluation.params.solver.rel_tol, 1e-6);
+    }
+
+    #[test]
+    fn flags_set_bounds_cost_budget_and_seed() {
+        let a = parse(&[
+            "--amplitude-bounds",
+            "0.06,0.1",
+            "--period-bounds",
+            "0.6, 0.9",
+            "--cost",
+            "speed-at-efficiency=0.6",
+            "--population",
+            "8",
+            "--generations",
+            "3",
+            "--simplex-evals",
+            "12",
+            "--seed",
+            "9",
+            "--threads",
+            "2",
+        ])
+        .unwrap();
+        let s = settings(&a);
+        assert_eq!(
+            (s.bounds.lower.amplitude, s.bounds.upper.amplitude),
+            (0.06, 0.1)
+        );
+        assert_eq!((s.bounds.lower.period, s.bounds.upper.period), (0.6, 0.9));
+        assert_eq!(s.bounds.lower.alpha, 2.5);
+        assert_eq!(s.cost, Cost::SpeedAtEfficiency(0.6));
+        assert_eq!((s.genetic.population, s.genetic.generations), (8, 3));
+        assert_eq!(
+            (s.simplex.max_evaluations, s.genetic.seed, s.threads),
+            (12, 9, 2)
+        );
+    }
+
+    #[test]
+    fn malformed_flags_are_refused_with_the_reason() {
+        let e = parse(&["--alpha-bounds", "2.5"]).err().unwrap().to_string();
+        assert!(e.contains("expected 2"), "{e}");
+        let e = parse(&["--cost", "fastest"]).err().unwrap().to_string();
+        assert!(e.contains("fastest"), "{e}");
+        assert!(parse(&["--plot"]).is_err(), "--plot needs --out");
+        let a = parse(&["--alpha-bounds", "3.5,2.5"]).unwrap();
+        let e = run(a).unwrap_err().to_string();
+        assert!(e.contains("alpha"), "{e}");
+    }
+
+    #[test]
+    fn a_small_run_writes_result_json_and_both_plots() {
+        let dir = std::env::temp_dir().join(format!("eel-optimize-test-{}", std::process::id()));
+        let out = dir.to_str().unwrap();
+        let a = parse(&[
+            "--population",
+            "6",
+            "--generations",
+            "2",
+            "--simplex-evals",
+            "10",
+            "--cells",
+            "30",
+            "--rel-tol",
+            "1e-5",
+            "--out",
+            out,
+            "--plot",
+        ])
+        .unwrap();
+        run(a).unwrap();
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("result.json")).unwrap())
+                .unwrap();
+        for key in ["bounds", "initial", "optimised", "evaluations", "history"] {
+            assert!(json.get(key).is_some(), "missing {key}");
+        }
+        for key in [
+            "amplitude",
+            "alpha",
+            "wavelength",
+            "period",
+            "efficiency",
+            "speed_body_lengths",
+            "strouhal",
+        ] {
+            assert!(json["optimised"][key].is_number(), "optimised.{key}");
+            assert!(json["initial"][key].is_number(), "initial.{key}");
+        }
+        let history = json["history"].as_array().unwrap();
+        assert_eq!(history.len() as u64, json["evaluations"].as_u64().unwrap());
+        assert!(
+            history
+                .iter()
+                .all(|h| h["evaluation"]["status"].is_string())
+        );
+        assert!(json["optimised"]["efficiency"].as_f64() >= json["initial"]["efficiency"].as_f64());
+        for plot in ["convergence.svg", "shapes.svg"] {
+            let svg = std::fs::read_to_string(dir.join(plot)).unwrap();
+            assert!(svg.contains("<polyline") || svg.contains("<path"), "{plot}");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
