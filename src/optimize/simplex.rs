@@ -14,7 +14,8 @@ use super::Loss;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SimplexSettings {
-    /// Objective calls allowed (identical points count each time; a cache makes them cheap).
+    /// Objective calls allowed (identical points count each time; a cache makes them
+    /// cheap). Checked before each iteration, so the last one may add up to n more.
     pub max_evaluations: usize,
     /// Stop when every vertex's loss is within this of the best's (absolute)...
     pub f_tolerance: f64,
