@@ -24,6 +24,7 @@ fn tight_simplex() -> SimplexSettings {
         f_tolerance: 1e-12,
         x_tolerance: 1e-8,
         initial_step: 0.1,
+        restarts: 0,
     }
 }
 
@@ -45,6 +46,36 @@ fn simplex_finds_the_rosenbrock_minimum_inside_the_box() {
     assert!((r.best[0] - 1.0).abs() < 1e-4, "{:?}", r.best);
     assert!((r.best[1] - 1.0).abs() < 1e-4, "{:?}", r.best);
     assert!(r.best_loss.unwrap() < 1e-8, "{:?}", r.best_loss);
+}
+
+/// A restart after convergence costs a fresh simplex (n calls) and more iterations,
+/// and on a smooth function confirms the same optimum.
+#[test]
+fn simplex_restart_rebuilds_the_simplex_and_confirms_the_optimum() {
+    let run = |restarts| {
+        let settings = SimplexSettings {
+            restarts,
+            ..tight_simplex()
+        };
+        simplex::minimise(
+            &[-2.0, -2.0],
+            &[2.0, 2.0],
+            &[-1.2, 1.0],
+            None,
+            &settings,
+            &mut batch(rosenbrock),
+        )
+        .unwrap()
+    };
+    let (once, twice) = (run(0), run(1));
+    assert!(
+        twice.evaluations >= once.evaluations + 2,
+        "{} vs {}",
+        twice.evaluations,
+        once.evaluations
+    );
+    assert!(twice.best_loss.unwrap() <= once.best_loss.unwrap());
+    assert!((twice.best[0] - 1.0).abs() < 1e-4 && (twice.best[1] - 1.0).abs() < 1e-4);
 }
 
 /// With x <= 0.5 the constrained minimum of Rosenbrock lies on the bound, at

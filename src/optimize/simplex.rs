@@ -23,6 +23,11 @@ pub struct SimplexSettings {
     pub x_tolerance: f64,
     /// Edge of the initial simplex along each axis, as a fraction of the range.
     pub initial_step: f64,
+    /// Fresh simplices of the same edge built around the best vertex after
+    /// convergence (a collapsed simplex, common against active bounds, may stall
+    /// short of the optimum; Nelder & Mead and Numerical Recipes advise a restart).
+    /// A restart that improves the loss by no more than `f_tolerance` ends the search.
+    pub restarts: usize,
 }
 
 impl Default for SimplexSettings {
@@ -32,6 +37,7 @@ impl Default for SimplexSettings {
             f_tolerance: 1e-5,
             x_tolerance: 1e-3,
             initial_step: 0.1,
+            restarts: 1,
         }
     }
 }
@@ -77,17 +83,7 @@ pub fn minimise(
             .collect()
     };
     let u0 = scale.to_unit(start);
-    let mut vertices = vec![u0.clone()];
-    for i in 0..n {
-        let mut u = u0.clone();
-        let step = settings.initial_step;
-        u[i] = if u[i] + step <= 1.0 {
-            u[i] + step
-        } else {
-            u[i] - step
-        };
-        vertices.push(u);
-    }
+    let mut vertices = initial_simplex(&u0, settings.initial_step);
     let mut losses = match start_loss {
         Some(l) => {
             let mut rest = eval(&vertices[1..], &mut count);
@@ -96,11 +92,24 @@ pub fn minimise(
         }
         None => eval(&vertices, &mut count),
     };
+    let mut restarts_left = settings.restarts;
+    let mut loss_at_restart = f64::INFINITY;
     let mut iterations = 0;
     let stop = loop {
         order(&mut vertices, &mut losses);
         if converged(&vertices, &losses, settings) {
-            break StopReason::Converged;
+            // A restart that gained nothing confirms the optimum.
+            let gained = loss_at_restart - losses[0] > settings.f_tolerance;
+            if restarts_left == 0 || !gained || count >= settings.max_evaluations {
+                break StopReason::Converged;
+            }
+            restarts_left -= 1;
+            loss_at_restart = losses[0];
+            vertices = initial_simplex(&vertices[0], settings.initial_step);
+            let fresh = eval(&vertices[1..], &mut count);
+            losses.truncate(1);
+            losses.extend(fresh);
+            continue;
         }
         if count >= settings.max_evaluations {
             break StopReason::MaxEvaluations;
@@ -191,6 +200,22 @@ fn validate(
         ));
     }
     Ok(())
+}
+
+/// The start and one vertex `step` along each axis (backwards where forwards
+/// would leave the unit box).
+fn initial_simplex(u0: &[f64], step: f64) -> Vec<Vec<f64>> {
+    let mut vertices = vec![u0.to_vec()];
+    for i in 0..u0.len() {
+        let mut u = u0.to_vec();
+        u[i] = if u[i] + step <= 1.0 {
+            u[i] + step
+        } else {
+            u[i] - step
+        };
+        vertices.push(u);
+    }
+    vertices
 }
 
 /// Affine map between the design box and the unit box.
