@@ -6,5 +6,6 @@
 pub mod fmi2;
 pub mod fmu;
 pub mod model;
+pub mod optimize;
 
 pub use model::{GaitInputs, GaitLaw, ModelError, Outputs, Params, Swimmer};
