@@ -3,7 +3,7 @@
 The same design cycle as `eel optimize` (paper section 3.1), but with the model
 driven as any FMI 2.0 master drives EelSwimmer.fmu: for each design
 D = (A, alpha, lambda, T) of gait law 1, a fresh instance starts straight at a
-warm-start speed, is stepped one period at a time until the cycle mean speed
+warm-start speed, is stepped half a period at a time until the cycle mean speed
 changes by less than 0.1 % between consecutive cycles (model spec section 8),
 and the last cycle's eta_f is the merit. A failed step or an unconverged gait is
 infeasible (+inf to the minimiser), never a normal value.
@@ -97,16 +97,16 @@ class FmuEvaluator:
             fmu.freeInstance()
 
     def _swim(self, fmu, design):
-        """One period per doStep, as `advance_by(T)` in the Rust evaluation."""
+        """Half a period per doStep until a cycle closes, as `Swimmer::swim_until_stable`
+        in the Rust evaluation (so no step can close two cycles)."""
         s = self.settings
-        period = design[3]
+        half_period = 0.5 * design[3]
         count_vr = self.vr["cycle.count"]
         metric_vrs = [self.vr[n] for n in ("cycle.mean_speed", "cycle.efficiency", "cycle.strouhal")]
         t, seen, previous = 0.0, 0, None
-        speed = eta = st = math.nan
-        for _ in range(2 * s.max_cycles + 2):
-            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=period)
-            t += period
+        while True:
+            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=half_period)
+            t += half_period
             cycles = fmu.getInteger([count_vr])[0]
             if cycles == seen:
                 continue
@@ -117,8 +117,7 @@ class FmuEvaluator:
             if change <= s.tolerance and speed > 0.0 and cycles >= s.min_cycles:
                 return Evaluation(design, "converged", cycles, speed, eta, st)
             if cycles >= s.max_cycles:
-                break
-        return Evaluation(design, "not_converged", seen, speed, eta, st)
+                return Evaluation(design, "not_converged", cycles, speed, eta, st)
 
 
 def loss(evaluation):

@@ -1,24 +1,17 @@
 //! The two gaits of the paper's table 1 on the default body, swum until the
 //! cycle mean speed changes by less than 0.1 % between cycles (spec section 8),
 //! then 40 more cycles: `cargo run --release --example paper_gaits`.
+use eelswimmer::model::StabilityCriterion;
 use eelswimmer::{GaitInputs, Params, Swimmer};
 
 fn stabilised(gait: GaitInputs) -> (f64, Swimmer) {
     let mut s = Swimmer::new(Params::default(), gait).expect("valid gait");
-    let period = 1.0 / gait.frequency;
-    let mut previous = f64::NAN;
-    let mut k = 0;
-    let stable_at = loop {
-        k += 1;
-        s.advance_to((k as f64 + 0.5) * period).expect("integrates");
-        let v = s.last_cycle().map_or(f64::NAN, |c| c.mean_speed);
-        if ((v - previous) / previous).abs() < 1e-3 {
-            break s.time();
-        }
-        previous = v;
-    };
-    s.advance_to((k as f64 + 40.5) * period)
+    let swim = s
+        .swim_until_stable(&StabilityCriterion::default())
         .expect("integrates");
+    assert!(swim.stable, "not stabilised after {} cycles", swim.cycles);
+    let stable_at = s.time();
+    s.advance_by(40.0 / gait.frequency).expect("integrates");
     (stable_at, s)
 }
 
@@ -31,13 +24,7 @@ fn main() {
         ),
         (
             "optimised (0.06, 3.4, 0.52, 0.65)",
-            GaitInputs {
-                amplitude: 0.06,
-                alpha: 3.4,
-                wavelength: 0.52,
-                frequency: 1.0 / 0.65,
-                ..GaitInputs::default()
-            },
+            GaitInputs::paper_optimised(),
             (0.47, 0.77, 0.4),
         ),
     ];

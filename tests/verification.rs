@@ -1,41 +1,20 @@
 //! The verification cases of model-spec.md section 10, plus turning and
 //! head-ward waves. Each asserts numbers with its tolerance justified inline.
-use eelswimmer::model::CycleMetrics;
 use eelswimmer::model::kinematics::{Vec2, dot, perp, sub};
+use eelswimmer::model::{CycleMetrics, StabilityCriterion};
 use eelswimmer::{GaitInputs, Params, Swimmer};
 
-/// The paper's optimised gait of table 1: A = 0.06 m, alpha = 3.4, lambda = 0.52 m, T = 0.65 s.
-fn paper_optimised() -> GaitInputs {
-    GaitInputs {
-        amplitude: 0.06,
-        alpha: 3.4,
-        wavelength: 0.52,
-        frequency: 1.0 / 0.65,
-        ..GaitInputs::default()
-    }
-}
-
-/// Swims period by period until the cycle mean speed changes by less than 0.1 %
-/// between consecutive cycles (spec section 8), at most `max_cycles`.
+/// Swims until the cycle mean speed changes by less than 0.1 % between
+/// consecutive cycles (spec section 8), at most `max_cycles`.
 fn swim_until_stable(params: Params, gait: GaitInputs, max_cycles: u64) -> (Swimmer, CycleMetrics) {
     let mut s = Swimmer::new(params, gait).unwrap();
-    let period = 1.0 / gait.frequency.abs();
-    let mut previous: Option<f64> = None;
-    let mut counted = 0;
-    for k in 1..=max_cycles {
-        // Half a period past each crossing, so that every call completes exactly one cycle.
-        s.advance_to((k as f64 + 0.5) * period).unwrap();
-        let Some(c) = s.last_cycle().copied() else {
-            continue;
-        };
-        assert_eq!(s.outputs().cycle_count, counted + 1, "one cycle per period");
-        counted += 1;
-        if previous.is_some_and(|p| ((c.mean_speed - p) / p).abs() < 1e-3) {
-            return (s, c);
-        }
-        previous = Some(c.mean_speed);
-    }
-    panic!("not stabilised after {max_cycles} cycles");
+    let criterion = StabilityCriterion {
+        max_cycles,
+        ..StabilityCriterion::default()
+    };
+    let swim = s.swim_until_stable(&criterion).unwrap();
+    assert!(swim.stable, "not stabilised after {max_cycles} cycles");
+    (s, swim.last)
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -296,7 +275,7 @@ fn results_converge_in_the_integrator_tolerance() {
 #[test]
 fn paper_table_one_trends_hold() {
     let (_, initial) = swim_until_stable(Params::default(), GaitInputs::default(), 200);
-    let (_, optimised) = swim_until_stable(Params::default(), paper_optimised(), 200);
+    let (_, optimised) = swim_until_stable(Params::default(), GaitInputs::paper_optimised(), 200);
     // Body length 1 m, so m/s = L/s.
     assert!(
         optimised.mean_speed < initial.mean_speed,

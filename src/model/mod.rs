@@ -13,10 +13,12 @@ pub mod kinematics;
 pub mod loads;
 pub mod outputs;
 pub mod params;
+mod stable;
 pub mod swimmer;
 
 pub use cycle::CycleMetrics;
 pub use error::ModelError;
 pub use outputs::Outputs;
 pub use params::{GaitInputs, GaitLaw, Params, Tunables};
+pub use stable::{StabilityCriterion, StableSwim};
 pub use swimmer::{Diagnostics, Snapshot, Swimmer};

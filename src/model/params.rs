@@ -338,6 +338,17 @@ impl Default for GaitInputs {
 }
 
 impl GaitInputs {
+    /// The paper's optimised gait (table 1): A = 0.06 m, alpha = 3.4, lambda = 0.52 m, T = 0.65 s.
+    pub fn paper_optimised() -> Self {
+        GaitInputs {
+            amplitude: 0.06,
+            alpha: 3.4,
+            wavelength: 0.52,
+            frequency: 1.0 / 0.65,
+            ..Self::default()
+        }
+    }
+
     /// All inputs off: the body stays straight.
     pub fn at_rest() -> Self {
         GaitInputs {

@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::design::Design;
-use crate::model::{GaitLaw, ModelError, Params, Swimmer};
+use crate::model::{GaitLaw, ModelError, Params, StabilityCriterion, StableSwim, Swimmer};
 
 /// How a gait is simulated and when its averages count as stabilised.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -129,55 +129,39 @@ pub fn simulate(design: Design, settings: &EvaluationSettings) -> (Evaluation, O
         Ok(s) => s,
         Err(e) => return (Evaluation::failed(design, &e, 0, 0.0), None),
     };
-    let length = swimmer.params().body.length;
-    let mut previous_speed: Option<f64> = None;
-    let mut metrics = None;
-    let finish = |status, metrics, swimmer: Swimmer| {
-        let evaluation = Evaluation {
-            design,
-            status,
-            message: None,
-            cycles: swimmer.outputs().cycle_count,
-            simulated_time: swimmer.time(),
-            metrics,
-        };
-        (evaluation, Some(swimmer))
+    let criterion = StabilityCriterion {
+        tolerance: settings.tolerance,
+        min_cycles: settings.min_cycles,
+        max_cycles: settings.max_cycles,
     };
-    // The cycle boundary may fall a rounding error after n T, so an advance of T
-    // may close no new cycle; allow one extra period per cycle wanted.
-    let max_periods = 2 * settings.max_cycles + 2;
-    for _ in 0..max_periods {
-        let seen = swimmer.outputs().cycle_count;
-        if let Err(e) = swimmer.advance_by(design.period) {
-            let failed =
-                Evaluation::failed(design, &e, swimmer.outputs().cycle_count, swimmer.time());
-            return (failed, Some(swimmer));
-        }
-        let cycles = swimmer.outputs().cycle_count;
-        if cycles == seen {
-            continue;
-        }
-        let Some(cycle) = swimmer.last_cycle() else {
-            continue;
-        };
-        let v = cycle.mean_speed;
-        let change = previous_speed.map_or(f64::INFINITY, |p| ((v - p) / v).abs());
-        previous_speed = Some(v);
-        metrics = Some(GaitMetrics {
-            mean_speed: v,
-            speed_body_lengths: v / length,
-            efficiency: cycle.efficiency,
-            strouhal: cycle.strouhal,
-            mean_power: cycle.mean_power,
-            last_relative_change: change,
-        });
-        let stabilised = change <= settings.tolerance && v > 0.0;
-        if stabilised && cycles >= settings.min_cycles {
-            return finish(Status::Converged, metrics, swimmer);
-        }
-        if cycles >= settings.max_cycles {
-            return finish(Status::NotConverged, metrics, swimmer);
+    let evaluation = match swimmer.swim_until_stable(&criterion) {
+        Ok(swim) => Evaluation {
+            design,
+            status: if swim.stable {
+                Status::Converged
+            } else {
+                Status::NotConverged
+            },
+            message: None,
+            cycles: swim.cycles,
+            simulated_time: swimmer.time(),
+            metrics: Some(GaitMetrics::of(&swim, swimmer.params().body.length)),
+        },
+        Err(e) => Evaluation::failed(design, &e, swimmer.outputs().cycle_count, swimmer.time()),
+    };
+    (evaluation, Some(swimmer))
+}
+
+impl GaitMetrics {
+    fn of(swim: &StableSwim, length: f64) -> Self {
+        let c = &swim.last;
+        GaitMetrics {
+            mean_speed: c.mean_speed,
+            speed_body_lengths: c.mean_speed / length,
+            efficiency: c.efficiency,
+            strouhal: c.strouhal,
+            mean_power: c.mean_power,
+            last_relative_change: swim.relative_change,
         }
     }
-    finish(Status::NotConverged, metrics, swimmer)
 }
