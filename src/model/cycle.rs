@@ -94,29 +94,25 @@ impl CycleTracker {
         self.tail_samples.push(tail);
     }
 
-    /// The sampling levels the phase crosses in this step, in time order.
-    pub fn crossings(step: &DenseStep, phase0: f64) -> Vec<Crossing> {
+    /// Calls `f` for every sampling level the phase crosses in this step, in time order.
+    pub fn for_each_crossing(step: &DenseStep, phase0: f64, mut f: impl FnMut(Crossing)) {
         let phase1 = step.y1[state::PHASE];
-        let levels: Vec<i64> = if phase1 > phase0 {
-            (((phase0 / LEVEL).floor() as i64 + 1)..=((phase1 / LEVEL).floor() as i64)).collect()
-        } else if phase1 < phase0 {
-            (((phase1 / LEVEL).ceil() as i64)..=((phase0 / LEVEL).ceil() as i64 - 1))
-                .rev()
-                .collect()
-        } else {
-            Vec::new()
+        let mut at_level = |l: i64| {
+            let time = locate(step, phase0, l as f64 * LEVEL);
+            f(Crossing {
+                time,
+                state: step.state_at(time),
+                boundary: l.rem_euclid(SAMPLES_PER_CYCLE) == 0,
+            });
         };
-        levels
-            .into_iter()
-            .map(|l| {
-                let time = locate(step, phase0, l as f64 * LEVEL);
-                Crossing {
-                    time,
-                    state: step.state_at(time),
-                    boundary: l.rem_euclid(SAMPLES_PER_CYCLE) == 0,
-                }
-            })
-            .collect()
+        if phase1 > phase0 {
+            ((phase0 / LEVEL).floor() as i64 + 1..=(phase1 / LEVEL).floor() as i64)
+                .for_each(&mut at_level);
+        } else if phase1 < phase0 {
+            ((phase1 / LEVEL).ceil() as i64..=(phase0 / LEVEL).ceil() as i64 - 1)
+                .rev()
+                .for_each(&mut at_level);
+        }
     }
 
     /// Records a crossing with the tail tip position there; closes a cycle on a boundary.

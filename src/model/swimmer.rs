@@ -180,11 +180,11 @@ impl Swimmer {
         let result = self
             .integrator
             .advance(&mut sys, time, y, k1, t_end, |sys, step| {
-                for crossing in CycleTracker::crossings(step, phase0) {
+                CycleTracker::for_each_crossing(step, phase0, |crossing| {
                     let tail = sys.tail_position(&crossing.state);
                     let (geom, resistance) = (&sys.dynamics.geom, &sys.dynamics.resistance);
                     tracker.record(&crossing, tail, |v| resistance.towed_drag(geom, v));
-                }
+                });
                 phase0 = step.y1[state::PHASE];
             });
         match (&result, sys.latest) {
