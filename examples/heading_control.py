@@ -35,6 +35,8 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 from scipy.optimize import brentq, curve_fit
 
+from heading_pi import HeadingPI
+
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_FMU = ROOT / "target" / "fmu" / "EelSwimmer.fmu"
 
@@ -191,31 +193,6 @@ def design(model: PlantModel) -> Design:
                   overshoot=float(info["Overshoot"]), settling_time=float(info["SettlingTime"]))
 
 
-class HeadingPI:
-    """Discrete PI on the period-averaged heading, output saturated at +-u_max with a
-    clamped integrator (it stops integrating while the output saturates outwards)."""
-
-    def __init__(self, kp: float, ti: float, h: float, period_samples: int, u_max: float = U_MAX):
-        self.kp, self.ti, self.h, self.u_max = kp, ti, h, u_max
-        self.window = period_samples
-        self.history: list[float] = []
-        self.integral = 0.0
-
-    def filtered(self, heading: float) -> float:
-        self.history.append(heading)
-        del self.history[:-self.window]
-        return sum(self.history) / len(self.history)
-
-    def update(self, setpoint: float, heading: float) -> float:
-        error = setpoint - self.filtered(heading)
-        u = self.kp * (error + self.integral / self.ti)
-        saturated = abs(u) > self.u_max
-        u_clipped = max(-self.u_max, min(self.u_max, u))
-        if not saturated or (u > 0) != (error * self.kp > 0):
-            self.integral += error * self.h
-        return u_clipped
-
-
 def setpoint_at(t: float, profile=PROFILE) -> float:
     """Set-point (rad) in force at time t."""
     value = profile[0][1]
@@ -229,7 +206,7 @@ def closed_loop(fmu, d: Design, profile=PROFILE, stop_time: float = STOP_TIME, h
     """Runs the loop; returns arrays of time, heading, period-averaged heading,
     set-point, command, x, y."""
     plant = Plant(fmu)
-    pi = HeadingPI(d.kp, d.ti, h, round(1.0 / FREQUENCY / h))
+    pi = HeadingPI(d.kp, d.ti, h, round(1.0 / FREQUENCY / h), U_MAX)
     rec = {k: [] for k in ("time", "heading", "mean_heading", "setpoint", "turn", "x", "y")}
     n = round(stop_time / h)
     for k in range(n + 1):
@@ -238,7 +215,7 @@ def closed_loop(fmu, d: Design, profile=PROFILE, stop_time: float = STOP_TIME, h
         r = setpoint_at(t, profile)
         u = pi.update(r, out["head.heading"])
         for key, value in (("time", t), ("heading", out["head.heading"]),
-                           ("mean_heading", sum(pi.history) / len(pi.history)), ("setpoint", r),
+                           ("mean_heading", pi.mean_heading()), ("setpoint", r),
                            ("turn", u), ("x", out["head.x"]), ("y", out["head.y"])):
             rec[key].append(value)
         if k == n:
@@ -267,7 +244,8 @@ def settling_times(rec, profile=PROFILE, tolerance_deg: float = TOLERANCE_DEG, s
     return result
 
 
-def plot(rec, path: Path, profile=PROFILE) -> None:
+def plot(rec, path: Path, profile=PROFILE,
+         title: str = "Heading control of EelSwimmer (PI on the turn curvature)") -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -281,7 +259,7 @@ def plot(rec, path: Path, profile=PROFILE) -> None:
     ax1.step(t, np.degrees(rec["setpoint"]), where="post", color="k", ls="--", label="set-point")
     ax1.set_xlabel("time (s)")
     ax1.set_ylabel("heading (degrees)")
-    ax1.set_title("Heading control of EelSwimmer (PI on the turn curvature)")
+    ax1.set_title(title)
     ax1.grid(alpha=0.3)
     ax1.legend(loc="lower left", fontsize=8)
     ax1b = ax1.twinx()
