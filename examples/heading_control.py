@@ -245,7 +245,8 @@ def settling_times(rec, profile=PROFILE, tolerance_deg: float = TOLERANCE_DEG, s
 
 
 def plot(rec, path: Path, profile=PROFILE,
-         title: str = "Heading control of EelSwimmer (PI on the turn curvature)") -> None:
+         title: str = "Heading control of EelSwimmer (PI on the turn curvature)",
+         dpi: int = 110) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -278,7 +279,7 @@ def plot(rec, path: Path, profile=PROFILE,
     ax2.set_title("Path of the nose")
     ax2.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=dpi, metadata={"Software": None})
     plt.close(fig)
 
 

@@ -149,7 +149,7 @@ def read_csv(path: Path) -> list[Result]:
                        int(r["cycles"]), float(r["speed_change"])) for r in csv.DictReader(f)]
 
 
-def plot(results, path: Path, title_suffix: str = "") -> None:
+def plot(results, path: Path, title_suffix: str = "", dpi: int = 110) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -170,7 +170,7 @@ def plot(results, path: Path, title_suffix: str = "") -> None:
                 for j, f in enumerate(freqs):
                     mark = "*" if table[(f, a)].speed_change > UNSTEADY else ""
                     ax.text(f, a * 100, f"{z[i, j]:.2f}{mark}", ha="center", va="center", fontsize=7,
-                            color="white" if z[i, j] < 0.6 * np.nanmax(z) else "black")
+                            color="white" if z[i, j] < (np.nanmin(z) + np.nanmax(z)) / 2 else "black")
             fig.colorbar(mesh, ax=ax, label=label)
             ax.set_xticks(freqs)
             ax.set_yticks(np.asarray(amps) * 100)
@@ -181,7 +181,7 @@ def plot(results, path: Path, title_suffix: str = "") -> None:
             row[0].annotate(f"* still changing by more than {UNSTEADY:.0%} per cycle",
                             (0, -0.16), xycoords="axes fraction", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=dpi, metadata={"Software": None})
     plt.close(fig)
 
 
