@@ -1,5 +1,26 @@
 //! documentation/index.html: what the model is, every variable (generated from the
-//! same description as the XML, so the page cannot disagree with it), how to drive it.
+//! same description as the XML, so the page cannot disagree with it), how to drive it,
+//! and pictures: the committed PNGs of docs/images/ (made by examples/make_pictures.py),
+//! compiled in and embedded as data URIs, so the archive keeps its three entries and its
+//! bytes depend only on the sources.
+
+/// The body's planform, side view and sections.
+pub const BODY_SHAPE_PNG: &[u8] = include_bytes!("../../docs/images/body_shape.png");
+/// The page's fmpy example: path, speeds and heading.
+pub const EXAMPLE_PLOT_PNG: &[u8] = include_bytes!("../../docs/images/example_plot.png");
+/// Mean speed and efficiency over gait frequency and amplitude.
+pub const SPEED_MAP_PNG: &[u8] = include_bytes!("../../docs/images/speed_map.png");
+
+/// An `<img>` whose source is the PNG itself, base64-encoded.
+pub fn embedded_png(png: &[u8], alt: &str) -> String {
+    format!(
+        "<img alt=\"{}\" style=\"max-width: 100%\" src=\"data:image/png;base64,{}\">",
+        escape(alt),
+        STANDARD.encode(png)
+    )
+}
+use base64::Engine;
+use base64::engine::general_purpose::STANDARD;
 use model_description::{ModelDescription, ScalarVariable, VarType, format_real};
 use quick_xml::escape::escape;
 
@@ -32,6 +53,9 @@ extended with viscous drag and friction and a nose added-mass force, in the plan
 It follows the simplified model of "Self-propelled eel-like body dynamics: simplified
 model and optimisation of laws of deformation" (FIV 2008, Flow-Induced Vibration
 conference); see Boyer et al. (2007) cited there for the full model.</p>
+<p>{body}</p>
+<p>The default body (the <code>body.*</code> parameters' start values): a
+half-ellipsoid head, then a linear taper to the tail, with elliptic sections.</p>
 
 <h2>How to drive it</h2>
 <ul>
@@ -67,7 +91,12 @@ result = simulate_fmu("EelSwimmer.fmu", stop_time=20.0, output_interval=0.01,
 print(result["head.x"][-1], result["cycle.mean_speed"][-1])
 </pre>
 <p>fmpy interpolates Real inputs linearly between rows; a time given twice makes
-a jump, as above.</p>
+a jump, as above. What this example gives:</p>
+<p>{example}</p>
+<p>Mean speed and efficiency of the last gait cycle over a grid of frequency and
+amplitude (wavelength 1&nbsp;m, warm-started runs; <code>examples/sweep.py</code> in the
+source repository):</p>
+<p>{speed_map}</p>
 
 <h2>Variables</h2>
 <table>
@@ -80,6 +109,9 @@ a jump, as above.</p>
         start = d.start_time,
         stop = d.stop_time,
         step = d.step_size,
+        body = embedded_png(BODY_SHAPE_PNG, "Body shape: top view, side view and sections"),
+        example = embedded_png(EXAMPLE_PLOT_PNG, "Example: path, speed and heading"),
+        speed_map = embedded_png(SPEED_MAP_PNG, "Mean speed and efficiency map"),
     ));
     for (i, v) in md.variables.iter().enumerate() {
         html.push_str(&row(i + 1, v));
