@@ -2,7 +2,11 @@
 # Runs every test of the project, installing what the tests need:
 #   1. builds target/fmu/EelSwimmer.fmu and runs its default experiment (fmu-build),
 #   2. the Rust tests of the whole workspace, in release (importer tests load the FMU),
-#   3. the Python tests (fmpy) in .venv, created and filled from tests/python/requirements.txt.
+#   3. the Python tests (fmpy) in .venv, created and filled from tests/python/requirements.txt,
+#   4. with fmi-sim (a Rust FMI importer from crates.io, pinned, --locked) installed into
+#      $EELSWIMMER_TOOLS (default ~/.cache/eelswimmer-tools, outside the clone so that a
+#      later run on the same machine finds it built); its build (bindgen) needs libclang,
+#      which the pinned libclang wheel in .venv provides.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 started=$SECONDS
@@ -14,6 +18,13 @@ if [[ ! -x .venv/bin/python ]]; then
     python3 -m venv .venv
 fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
+
+FMI_SIM_VERSION=0.7.0
+tools="${EELSWIMMER_TOOLS:-$HOME/.cache/eelswimmer-tools}"
+libclang_dir="$(.venv/bin/python -c 'import clang.native, os; print(os.path.dirname(clang.native.__file__))')"
+LIBCLANG_PATH="$libclang_dir" cargo install --quiet fmi-sim --version "$FMI_SIM_VERSION" --locked \
+    --root "$tools" --target-dir "$tools/build"
+export FMI_SIM="$tools/bin/fmi-sim"
 
 status=0
 .venv/bin/python -m pytest tests/python || status=$?

@@ -6,8 +6,9 @@ turn curvature 0 -> 0.5 1/m), every output compared at every communication point
 - libcosim through libcosimpy (FMI Library loads the FMU; an override manipulator
   sets the new inputs before the step that starts at 5 s; a last-value observer reads
   the outputs after each step),
-- fmi-sim from crates.io (a Rust FMI simulator; `scripts/test.sh` installs the pinned
-  version into target/tools with `cargo install --locked`), fed the same input as a CSV.
+- fmi-sim from crates.io (a Rust FMI simulator with its own co-simulation master loop;
+  `scripts/test.sh` installs the pinned version with `cargo install --locked` and passes
+  its path in $FMI_SIM), fed the same input table as a CSV.
 
 Each master samples the outputs at t = k h and applies the inputs due at t before the
 step from t, so all three see the same call sequence on the model side.
@@ -31,12 +32,7 @@ RTOL = 1e-9
 # round-off, cycle.* before the first cycle) are compared with this absolute floor.
 ATOL = 1e-12
 
-ROOT = Path(__file__).resolve().parents[2]
 N_POINTS = round(STOP / STEP) + 1
-
-
-def _target_dir() -> Path:
-    return Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
 
 
 @pytest.fixture(scope="module")
@@ -104,13 +100,14 @@ def run_libcosim(fmu_path, outputs, vrs, types):
 
 
 def fmi_sim_binary() -> Path:
-    return Path(os.environ.get("FMI_SIM", _target_dir() / "tools" / "bin" / "fmi-sim"))
+    default = Path.home() / ".cache" / "eelswimmer-tools" / "bin" / "fmi-sim"
+    return Path(os.environ.get("FMI_SIM", default))
 
 
 def run_fmi_sim(fmu_path, outputs, tmp_path):
     binary = fmi_sim_binary()
     if not binary.is_file():
-        pytest.fail(f"{binary} not found: scripts/test.sh installs fmi-sim into target/tools")
+        pytest.fail(f"{binary} not found: scripts/test.sh installs fmi-sim (set $FMI_SIM)")
     names, rows = _input_rows()
     inputs = tmp_path / "inputs.csv"
     with inputs.open("w", newline="") as f:
