@@ -6,7 +6,8 @@
 #   4. with fmi-sim (a Rust FMI importer from crates.io, pinned, --locked) installed into
 #      $EELSWIMMER_TOOLS (default ~/.cache/eelswimmer-tools, outside the clone so that a
 #      later run on the same machine finds it built); its build (bindgen) needs libclang,
-#      which the pinned libclang wheel in .venv provides.
+#      which the pinned libclang wheel in .venv provides, and the compiler's builtin
+#      headers (stddef.h), which the wheel lacks: gcc's are used.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 started=$SECONDS
@@ -22,7 +23,7 @@ fi
 FMI_SIM_VERSION=0.7.0
 tools="${EELSWIMMER_TOOLS:-$HOME/.cache/eelswimmer-tools}"
 libclang_dir="$(.venv/bin/python -c 'import clang.native, os; print(os.path.dirname(clang.native.__file__))')"
-LIBCLANG_PATH="$libclang_dir" cargo install --quiet fmi-sim --version "$FMI_SIM_VERSION" --locked \
+LIBCLANG_PATH="$libclang_dir" BINDGEN_EXTRA_CLANG_ARGS="-I$(cc -print-file-name=include)" cargo install --quiet fmi-sim --version "$FMI_SIM_VERSION" --locked \
     --root "$tools" --target-dir "$tools/build"
 export FMI_SIM="$tools/bin/fmi-sim"
 

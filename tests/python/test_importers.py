@@ -1,5 +1,5 @@
 """Independent FMI importers run the same experiment on EelSwimmer.fmu and must agree:
-10 s at a 0.01 s communication step, the gait changed at t = 5 s (frequency 4/3 -> 1 Hz,
+10 s at a 0.01 s communication step, the gait changed at t = 5 s (frequency 1.3 -> 1.07 Hz,
 turn curvature 0 -> 0.5 1/m), every output compared at every communication point.
 
 - fmpy (`simulate_fmu`, its own master loop; the input table has a step at 5 s),
@@ -8,7 +8,8 @@ turn curvature 0 -> 0.5 1/m), every output compared at every communication point
   the outputs after each step),
 - fmi-sim from crates.io (a Rust FMI simulator with its own co-simulation master loop;
   `scripts/test.sh` installs the pinned version with `cargo install --locked` and passes
-  its path in $FMI_SIM), fed the same input table as a CSV.
+  its path in $FMI_SIM), fed the input table as a CSV (see run_fmi_sim for the
+  half-step shift its left-limit sampling of a jump needs).
 
 Each master samples the outputs at t = k h and applies the inputs due at t before the
 step from t, so all three see the same call sequence on the model side.
@@ -25,8 +26,16 @@ from fmpy import read_model_description, simulate_fmu
 STOP = 10.0
 STEP = 0.01
 CHANGE = 5.0
-BEFORE = {"gait.frequency": 4.0 / 3.0, "gait.turn_curvature": 0.0}
-AFTER = {"gait.frequency": 1.0, "gait.turn_curvature": 0.5}
+# Frequencies chosen so that no gait cycle ends on a communication point. With the
+# default 4/3 Hz (T = 0.75 s) every cycle end t = 0.75 k is one, and
+# whether the FMU reaches t + h a hair before or after it (masters form t + h
+# differently: fmpy passes h = t_next - t, fmi-sim the nominal h) decides in which step
+# the cycle.* outputs update: measured, fmi-sim reported the 5th cycle one point later
+# than fmpy (at t = 3.75 s); 1.3 -> 1 Hz had the same at t = 8.44 s. With 1.3 -> 1.07 Hz
+# the cycle ends fall at least 5e-4 s from every point (from the phase: k / 1.3 s before
+# 5 s, then 1.07 Hz with the filter's settled phase offset after it).
+BEFORE = {"gait.frequency": 1.3, "gait.turn_curvature": 0.0}
+AFTER = {"gait.frequency": 1.07, "gait.turn_curvature": 0.5}
 RTOL = 1e-9
 # Outputs that are exactly zero for a while (head.y before the turn is mirror-symmetric
 # round-off, cycle.* before the first cycle) are compared with this absolute floor.
@@ -44,10 +53,10 @@ def model(fmu_path):
     return md, outputs, vrs, types
 
 
-def _input_rows():
+def _input_rows(jump=CHANGE):
     names = list(BEFORE)
-    return names, [(0.0, *BEFORE.values()), (CHANGE, *BEFORE.values()),
-                   (CHANGE, *AFTER.values()), (STOP, *AFTER.values())]
+    return names, [(0.0, *BEFORE.values()), (jump, *BEFORE.values()),
+                   (jump, *AFTER.values()), (STOP, *AFTER.values())]
 
 
 def run_fmpy(fmu_path, outputs):
@@ -108,7 +117,11 @@ def run_fmi_sim(fmu_path, outputs, tmp_path):
     binary = fmi_sim_binary()
     if not binary.is_file():
         pytest.fail(f"{binary} not found: scripts/test.sh installs fmi-sim (set $FMI_SIM)")
-    names, rows = _input_rows()
+    # fmi-sim's co-simulation loop samples an input table at a discontinuity by its left
+    # limit (apply_input(.., after_event = false)), fmpy by its right limit. To hand the
+    # model the same values (the new gait for the step from 5 s on), fmi-sim's table
+    # jumps half a step earlier, between two communication points.
+    names, rows = _input_rows(jump=CHANGE - STEP / 2)
     inputs = tmp_path / "inputs.csv"
     with inputs.open("w", newline="") as f:
         w = csv.writer(f)
