@@ -30,16 +30,21 @@ def sequential(points, fmu_bytes):
 
 
 @pytest.fixture(scope="module")
-def distributed(points, fmu_bytes):
-    client = sweep.local_client(2)
-    try:
+def cluster():
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as c:
+        yield c
+
+
+@pytest.fixture(scope="module")
+def distributed(points, fmu_bytes, cluster):
+    from dask.distributed import Client
+
+    with Client(cluster) as client:
         assert len(client.scheduler_info()["workers"]) == 2
-        results = sweep.run_dask(points, fmu_bytes, client, DURATION, passes=PASSES)
-    finally:
-        cluster = client.cluster
-        client.close()
-        cluster.close()
-    return results
+        return sweep.run_dask(points, fmu_bytes, client, DURATION, passes=PASSES)
 
 
 def test_dask_results_equal_sequential_runs(sequential, distributed):
@@ -62,12 +67,21 @@ def test_speed_grows_with_frequency_and_amplitude(sequential):
     assert all(0.0 < r.efficiency < 1.0 for r in sequential)
 
 
-def test_main_writes_a_csv_that_reads_back_and_a_png(fmu_path, sequential, tmp_path):
-    args = ["--fmu", fmu_path, "--out", str(tmp_path), "--sequential",
+def _grid_args(fmu_path, out):
+    return ["--fmu", fmu_path, "--out", str(out),
             "--frequencies", ",".join(map(str, FREQUENCIES)),
             "--amplitudes", ",".join(map(str, AMPLITUDES)),
             "--duration", str(DURATION), "--passes", str(PASSES)]
-    results = sweep.main(args)
+
+
+def test_main_on_an_existing_scheduler_equals_sequential_runs(fmu_path, sequential, cluster,
+                                                              tmp_path):
+    results = sweep.main(_grid_args(fmu_path, tmp_path) + ["--scheduler", cluster.scheduler_address])
+    assert results == sequential
+
+
+def test_main_writes_a_csv_that_reads_back_and_a_png(fmu_path, sequential, tmp_path):
+    results = sweep.main(_grid_args(fmu_path, tmp_path) + ["--sequential"])
     assert results == sequential
     assert sweep.read_csv(tmp_path / "sweep.csv") == sequential
     assert (tmp_path / "sweep.png").read_bytes()[:4] == b"\x89PNG"
