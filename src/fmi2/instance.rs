@@ -242,7 +242,19 @@ impl<M: CoSimModel> Instance<M> {
                 for e in events {
                     self.logger.log(fmi2OK, Category::Events, &e);
                 }
-                fmi2OK
+                let warnings = self.model.take_warnings();
+                for w in &warnings {
+                    self.logger.log(
+                        fmi2Warning,
+                        Category::Warning,
+                        &format!("{}: {w}", self.calling.name()),
+                    );
+                }
+                if warnings.is_empty() {
+                    fmi2OK
+                } else {
+                    fmi2Warning
+                }
             }
             Err(StepFailure::Discard { time, message }) => {
                 self.clock.time = time;

@@ -73,6 +73,12 @@ pub trait CoSimModel {
     /// the inputs held; returns messages for the logEvents category.
     fn do_step(&mut self, from: f64, to: f64) -> Result<Vec<String>, StepFailure>;
 
+    /// Warnings about the state reached by the last successful step (logged
+    /// under logStatusWarning; the step then answers fmi2Warning). None by default.
+    fn take_warnings(&mut self) -> Vec<String> {
+        Vec::new()
+    }
+
     fn snapshot(&self) -> Self::Snapshot;
 
     /// Restores a snapshot, all or nothing.

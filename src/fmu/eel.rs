@@ -17,6 +17,11 @@ pub struct EelFmu {
     /// (initial values of the calculated outputs); afterwards the swimmer.
     swimmer: Option<Swimmer>,
     initialized: bool,
+    /// Whether the last communication point was outside the envelope
+    /// (docs/limits.md): the warning is logged on leaving it, once.
+    outside_envelope: bool,
+    /// Warnings of the last step, for the logStatusWarning category.
+    warnings: Vec<String>,
 }
 
 /// What an FMU state holds of the model.
@@ -104,6 +109,23 @@ impl EelFmu {
         Ok(self.swimmer.as_ref().expect("just built"))
     }
 
+    /// Warns once when the run leaves the envelope, again only after it has
+    /// re-entered and left it again (docs/limits.md).
+    fn check_envelope(&mut self) {
+        let Some(swimmer) = self.swimmer.as_ref() else {
+            return;
+        };
+        let violations = swimmer.envelope().violations();
+        if !violations.is_empty() && !self.outside_envelope {
+            self.warnings.push(format!(
+                "at t = {} s the run left the envelope where results are trustworthy (docs/limits.md): {}",
+                swimmer.time() + self.start_time,
+                violations.join("; ")
+            ));
+        }
+        self.outside_envelope = !violations.is_empty();
+    }
+
     fn cycle_message(&self, swimmer: &Swimmer) -> Option<String> {
         let cycle = swimmer.last_cycle()?;
         Some(format!(
@@ -136,7 +158,13 @@ impl CoSimModel for EelFmu {
             start_time: 0.0,
             swimmer: None,
             initialized: false,
+            outside_envelope: false,
+            warnings: Vec::new(),
         }
+    }
+
+    fn take_warnings(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.warnings)
     }
 
     fn get(
@@ -211,6 +239,7 @@ impl CoSimModel for EelFmu {
         self.swimmer = Some(swimmer);
         self.start_time = start_time;
         self.initialized = true;
+        self.outside_envelope = false;
         Ok(())
     }
 
@@ -226,7 +255,10 @@ impl CoSimModel for EelFmu {
             events.extend(self.cycle_message(swimmer));
         }
         match result {
-            Ok(()) => Ok(events),
+            Ok(()) => {
+                self.check_envelope();
+                Ok(events)
+            }
             Err(e) if is_integration_failure(&e) => Err(StepFailure::Discard {
                 time: swimmer.time() + self.start_time,
                 message: e.to_string(),
@@ -263,6 +295,10 @@ impl CoSimModel for EelFmu {
             None => None,
         };
         self.initialized = swimmer.is_some();
+        self.outside_envelope = swimmer
+            .as_ref()
+            .is_some_and(|s| !s.envelope().violations().is_empty());
+        self.warnings.clear();
         self.swimmer = swimmer;
         self.params = s.params.clone();
         self.inputs = s.inputs;

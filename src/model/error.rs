@@ -24,7 +24,7 @@ pub enum ModelError {
     #[error("non-finite state at t = {time} s; the state is kept at t = {time} s")]
     NonFiniteState { time: f64 },
     #[error(
-        "more than {steps} internal steps in one advance from t = {time} s; the state is kept at t = {time} s"
+        "more than {steps} internal steps in one advance from t = {time} s (the work budget, docs/limits.md): the gait is probably unresolved (a wavelength of a few cells, or a shape that folds the body); the state is kept at t = {time} s"
     )]
     TooManySteps { time: f64, steps: usize },
     #[error("snapshot does not fit this swimmer: {reason}")]

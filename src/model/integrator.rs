@@ -106,6 +106,16 @@ pub struct Dopri5 {
 
 /// Steps are refused below this fraction of the time scale.
 const MIN_STEP_FRACTION: f64 = 1e-12;
+/// Work budget of one `advance` (docs/limits.md): trial steps allowed for any
+/// span, plus a rate per simulated second. A resolved gait needs about 100
+/// steps/s at rel_tol 1e-6 (200 at f = 10 Hz); unresolved shapes (one cell per
+/// wavelength, alpha = -10) need 5e4 to 1e5 and would grind for minutes, so
+/// they fail fast with `TooManySteps` instead.
+const BUDGET_BASE_STEPS: f64 = 100.0;
+const BUDGET_STEPS_PER_SECOND: f64 = 2_000.0;
+/// The rel_tol at which `BUDGET_STEPS_PER_SECOND` applies; a 5th-order method
+/// needs (tol_ref / rel_tol)^(1/5) times more steps at a tighter tolerance.
+const BUDGET_REFERENCE_TOL: f64 = 1e-6;
 const SAFETY: f64 = 0.9;
 const MAX_GROWTH: f64 = 5.0;
 const MIN_SHRINK: f64 = 0.2;
@@ -121,6 +131,16 @@ impl Dopri5 {
             rejected_steps: 0,
             evaluations: 0,
         }
+    }
+
+    /// Trial steps (accepted or rejected) allowed to cover `span` seconds: the
+    /// fixed allowance plus the rate of [`BUDGET_STEPS_PER_SECOND`], scaled up
+    /// for tolerances tighter than [`BUDGET_REFERENCE_TOL`] and never below ten
+    /// steps per `max_step`.
+    fn step_budget(&self, span: f64) -> usize {
+        let tolerance_factor = (BUDGET_REFERENCE_TOL / self.rel_tol).powf(0.2).max(1.0);
+        let rate = (BUDGET_STEPS_PER_SECOND * tolerance_factor).max(10.0 / self.max_step);
+        (BUDGET_BASE_STEPS + span * rate).min(1e9) as usize
     }
 
     /// Scaled RMS norm of the local error estimate; infinite when anything is not finite.
@@ -161,7 +181,7 @@ impl Dopri5 {
         if span == 0.0 {
             return Ok(());
         }
-        let step_limit = 100_000 + (10.0 * span / self.max_step).min(1e8) as usize;
+        let step_limit = self.step_budget(span);
         let mut k1 = *derivative;
         let mut steps = 0usize;
         let mut h = self.next_step.min(self.max_step);

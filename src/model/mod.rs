@@ -3,6 +3,7 @@
 //! dynamics (6), internal loads (7), cycle averages (8), integration (9).
 pub mod cycle;
 pub mod dynamics;
+pub mod envelope;
 mod error;
 pub mod fluid;
 pub mod gait;
@@ -16,6 +17,7 @@ pub mod params;
 pub mod swimmer;
 
 pub use cycle::CycleMetrics;
+pub use envelope::Envelope;
 pub use error::ModelError;
 pub use outputs::Outputs;
 pub use params::{GaitInputs, GaitLaw, Params, Tunables};

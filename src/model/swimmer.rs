@@ -6,6 +6,7 @@ use std::f64::consts::PI;
 use super::ModelError;
 use super::cycle::{CycleMetrics, CycleTracker};
 use super::dynamics::{Dynamics, Evaluation, State, state};
+use super::envelope::Envelope;
 use super::gait::{self, N_FILTERS};
 use super::geometry::half_axes;
 use super::integrator::{Dopri5, OdeSystem};
@@ -203,6 +204,17 @@ impl Swimmer {
 
     pub fn diagnostics(&self) -> &Diagnostics {
         &self.diagnostics
+    }
+
+    /// Resolution indicators of the current shape and speed (docs/limits.md).
+    pub fn envelope(&self) -> Envelope {
+        Envelope::measure(
+            &self.dynamics.geom,
+            &self.params.body,
+            &self.dynamics.work.shape,
+            &self.inputs,
+            self.outputs.cycle_mean_speed,
+        )
     }
 
     /// The last completed gait cycle.

@@ -1,0 +1,88 @@
+//! The envelope in which the model's results are trustworthy (docs/limits.md):
+//! resolution indicators of the current shape and speed, and the limits they
+//! are held to. The model computes them; the FMU warns when a run leaves the
+//! envelope.
+use super::geometry::{Geometry, half_axes};
+use super::kinematics::Shape;
+use super::params::{BodyParams, GaitInputs};
+
+/// Largest turn of the backbone within one cell, |kappa| h, rad. Beyond it the
+/// midpoint quadrature of the shape (docs/model.md, Kinematics) is too coarse.
+pub const MAX_TURN_PER_CELL: f64 = 0.3;
+/// Fewest cells per wavelength for the wave to be represented at all.
+pub const MIN_CELLS_PER_WAVELENGTH: f64 = 10.0;
+/// Largest |kappa| a(X): at 1 the radius of curvature equals the half-width and
+/// the inner side of the body overlaps itself (folded).
+pub const MAX_FOLD: f64 = 1.0;
+/// Largest mean speed over a gait cycle, body lengths per second. The model is
+/// calibrated on anguilliform swimming at 0.3 to 1 L/s (the paper's table 1);
+/// above 2 L/s it extrapolates.
+pub const MAX_SPEED_BODY_LENGTHS: f64 = 2.0;
+
+/// Resolution indicators at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Envelope {
+    /// max |kappa| h over the cells, rad.
+    pub max_turn_per_cell: f64,
+    /// lambda / h.
+    pub cells_per_wavelength: f64,
+    /// max |kappa(X)| a(X): > 1 means folded.
+    pub fold: f64,
+    /// Mean speed of the last completed cycle / L, 1/s (0 before the first).
+    pub speed_body_lengths: f64,
+}
+
+impl Envelope {
+    pub fn measure(
+        geom: &Geometry,
+        body: &BodyParams,
+        shape: &Shape,
+        inputs: &GaitInputs,
+        cycle_mean_speed: f64,
+    ) -> Envelope {
+        let mut max_kappa: f64 = 0.0;
+        let mut fold: f64 = 0.0;
+        for (kappa, &x) in shape.kappa.iter().zip(&geom.x_mid) {
+            let k = kappa.v.abs();
+            max_kappa = max_kappa.max(k);
+            fold = fold.max(k * half_axes(body, x).0);
+        }
+        Envelope {
+            max_turn_per_cell: max_kappa * geom.h,
+            cells_per_wavelength: inputs.wavelength / geom.h,
+            fold,
+            speed_body_lengths: cycle_mean_speed.abs() / geom.length,
+        }
+    }
+
+    /// Why the state is outside the envelope (empty when inside). NaN counts
+    /// as outside.
+    pub fn violations(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        if !(self.max_turn_per_cell <= MAX_TURN_PER_CELL) {
+            out.push(format!(
+                "the backbone turns by {:.3} rad within one cell (limit {MAX_TURN_PER_CELL}): increase solver.cells or reduce the curvature",
+                self.max_turn_per_cell
+            ));
+        }
+        if !(self.cells_per_wavelength >= MIN_CELLS_PER_WAVELENGTH) {
+            out.push(format!(
+                "only {:.2} cells per wavelength (limit {MIN_CELLS_PER_WAVELENGTH}): increase solver.cells or gait.wavelength",
+                self.cells_per_wavelength
+            ));
+        }
+        if !(self.fold <= MAX_FOLD) {
+            out.push(format!(
+                "max |kappa| a = {:.3} > {MAX_FOLD}: the body is folded onto itself",
+                self.fold
+            ));
+        }
+        if !(self.speed_body_lengths <= MAX_SPEED_BODY_LENGTHS) {
+            out.push(format!(
+                "mean cycle speed {:.3} L/s is above the calibrated range (limit {MAX_SPEED_BODY_LENGTHS} L/s)",
+                self.speed_body_lengths
+            ));
+        }
+        out
+    }
+}

@@ -1,0 +1,2 @@
+//! Shared by the robustness tests (and, for `driver`, by the fuzz target).
+pub mod driver;
