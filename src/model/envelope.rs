@@ -14,6 +14,10 @@ pub const MIN_CELLS_PER_WAVELENGTH: f64 = 10.0;
 /// Largest |kappa| a(X): at 1 the radius of curvature equals the half-width and
 /// the inner side of the body overlaps itself (folded).
 pub const MAX_FOLD: f64 = 1.0;
+/// Largest range of the tangent angle along the body, rad: beyond a full turn
+/// the body coils and crosses itself (e.g. K_turn > 2 pi / L), which the
+/// planar, non-interacting sections of the model ignore.
+pub const MAX_COIL: f64 = 2.0 * std::f64::consts::PI;
 /// Largest mean speed over a gait cycle, body lengths per second. The model is
 /// calibrated on anguilliform swimming at 0.3 to 1 L/s (the paper's table 1);
 /// above 2 L/s it extrapolates.
@@ -28,6 +32,8 @@ pub struct Envelope {
     pub cells_per_wavelength: f64,
     /// max |kappa(X)| a(X): > 1 means folded.
     pub fold: f64,
+    /// max - min of the tangent angle phi_s along the body, rad.
+    pub coil: f64,
     /// Mean speed of the last completed cycle / L, 1/s (0 before the first).
     pub speed_body_lengths: f64,
 }
@@ -42,6 +48,11 @@ impl Envelope {
     ) -> Envelope {
         let mut max_kappa: f64 = 0.0;
         let mut fold: f64 = 0.0;
+        let (mut lowest, mut highest) = (0.0f64, 0.0f64);
+        for phi in &shape.phi_mid {
+            lowest = lowest.min(phi.v);
+            highest = highest.max(phi.v);
+        }
         for (kappa, &x) in shape.kappa.iter().zip(&geom.x_mid) {
             let k = kappa.v.abs();
             max_kappa = max_kappa.max(k);
@@ -51,6 +62,7 @@ impl Envelope {
             max_turn_per_cell: max_kappa * geom.h,
             cells_per_wavelength: inputs.wavelength / geom.h,
             fold,
+            coil: highest - lowest,
             speed_body_lengths: cycle_mean_speed.abs() / geom.length,
         }
     }
@@ -75,6 +87,12 @@ impl Envelope {
             out.push(format!(
                 "max |kappa| a = {:.3} > {MAX_FOLD}: the body is folded onto itself",
                 self.fold
+            ));
+        }
+        if !(self.coil <= MAX_COIL) {
+            out.push(format!(
+                "the tangent turns by {:.3} rad along the body (limit 2 pi): the body coils across itself",
+                self.coil
             ));
         }
         if !(self.speed_body_lengths <= MAX_SPEED_BODY_LENGTHS) {
