@@ -12,8 +12,11 @@ use eelswimmer::fmi2::types::{
 use eelswimmer::fmu::fmi2_exports as fmi;
 use eelswimmer::fmu::variables::{self, Causality, VarType};
 
-pub use fmi2Status::fmi2Warning as WARNING;
-pub use fmi2Status::{fmi2Discard as DISCARD, fmi2Error as ERROR, fmi2OK as OK};
+// Each test binary uses some of them.
+#[allow(unused_imports)]
+pub use fmi2Status::{
+    fmi2Discard as DISCARD, fmi2Error as ERROR, fmi2OK as OK, fmi2Warning as WARNING,
+};
 
 /// One log message: status, category, text (unescaped).
 #[derive(Clone, Debug)]
