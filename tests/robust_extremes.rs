@@ -16,6 +16,8 @@ struct Run {
     balance: f64,
     finite: bool,
     outside_envelope: bool,
+    /// Largest indicators seen: turn per cell, fold, coil, cycle speed in L/s.
+    worst: [f64; 4],
     error: Option<String>,
     swimmer: Swimmer,
 }
@@ -37,6 +39,7 @@ fn swim_with(
     let (mut worst, mut scale) = (0.0f64, 0.0f64);
     let mut finite = true;
     let mut outside = false;
+    let mut indicators = [0.0f64; 4];
     let mut error = None;
     let steps = (duration / dt).round() as usize;
     for k in 0..steps {
@@ -60,12 +63,22 @@ fn swim_with(
         ]
         .iter()
         .all(|v| v.is_finite());
-        outside |= !s.envelope().violations().is_empty();
+        let e = s.envelope();
+        outside |= !e.violations().is_empty();
+        for (w, v) in indicators.iter_mut().zip([
+            e.max_turn_per_cell,
+            e.fold,
+            e.coil,
+            e.speed_body_lengths,
+        ]) {
+            *w = w.max(v);
+        }
     }
     Run {
         balance: worst / scale.max(1e-300),
         finite,
         outside_envelope: outside,
+        worst: indicators,
         error,
         swimmer: s,
     }
@@ -131,10 +144,14 @@ fn gaits_at_the_bounds_of_every_input_stay_finite_with_the_energy_balance_at_rou
     for (name, outside, params, inputs) in cases {
         let run = swim(params, inputs, 0.01, 5.0);
         eprintln!(
-            "{name}: balance {:.1e}, u = {:.3} m/s, outside envelope: {}, error: {:?}",
+            "{name}: balance {:.1e}, u = {:.3} m/s, outside envelope: {}, max |kappa| h {:.3}, fold {:.3}, coil {:.2} rad, cycle speed {:.2} L/s, error: {:?}",
             run.balance,
             run.swimmer.outputs().forward_speed,
             run.outside_envelope,
+            run.worst[0],
+            run.worst[1],
+            run.worst[2],
+            run.worst[3],
             run.error
         );
         assert!(run.error.is_none(), "{name}: {:?}", run.error);
