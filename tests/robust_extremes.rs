@@ -65,12 +65,11 @@ fn swim_with(
         .all(|v| v.is_finite());
         let e = s.envelope();
         outside |= !e.violations().is_empty();
-        for (w, v) in indicators.iter_mut().zip([
-            e.max_turn_per_cell,
-            e.fold,
-            e.coil,
-            e.speed_body_lengths,
-        ]) {
+        for (w, v) in
+            indicators
+                .iter_mut()
+                .zip([e.max_turn_per_cell, e.fold, e.coil, e.speed_body_lengths])
+        {
             *w = w.max(v);
         }
     }
@@ -169,11 +168,11 @@ fn gaits_at_the_bounds_of_every_input_stay_finite_with_the_energy_balance_at_rou
 fn abrupt_input_steps_at_every_communication_point_keep_the_balance_and_stay_finite() {
     // Every 10 ms the inputs jump between the two ends of a wide range.
     let schedule = |k: usize, g: GaitInputs| {
-        let hi = k % 2 == 0;
+        let hi = k.is_multiple_of(2);
         GaitInputs {
             amplitude: if hi { 0.3 } else { -0.3 },
             frequency: if hi { 10.0 } else { -10.0 },
-            turn_curvature: if k % 3 == 0 { 6.0 } else { -6.0 },
+            turn_curvature: if k.is_multiple_of(3) { 6.0 } else { -6.0 },
             wavelength: if hi { 0.5 } else { 2.0 },
             alpha: if hi { 5.0 } else { -2.0 },
             ..g

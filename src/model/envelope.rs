@@ -70,32 +70,35 @@ impl Envelope {
     /// Why the state is outside the envelope (empty when inside). NaN counts
     /// as outside.
     pub fn violations(&self) -> Vec<String> {
+        let above = |x: f64, limit: f64| x.is_nan() || x > limit;
         let mut out = Vec::new();
-        if !(self.max_turn_per_cell <= MAX_TURN_PER_CELL) {
+        if above(self.max_turn_per_cell, MAX_TURN_PER_CELL) {
             out.push(format!(
                 "the backbone turns by {:.3} rad within one cell (limit {MAX_TURN_PER_CELL}): increase solver.cells or reduce the curvature",
                 self.max_turn_per_cell
             ));
         }
-        if !(self.cells_per_wavelength >= MIN_CELLS_PER_WAVELENGTH) {
+        if self.cells_per_wavelength.is_nan()
+            || self.cells_per_wavelength < MIN_CELLS_PER_WAVELENGTH
+        {
             out.push(format!(
                 "only {:.2} cells per wavelength (limit {MIN_CELLS_PER_WAVELENGTH}): increase solver.cells or gait.wavelength",
                 self.cells_per_wavelength
             ));
         }
-        if !(self.fold <= MAX_FOLD) {
+        if above(self.fold, MAX_FOLD) {
             out.push(format!(
                 "max |kappa| a = {:.3} > {MAX_FOLD}: the body is folded onto itself",
                 self.fold
             ));
         }
-        if !(self.coil <= MAX_COIL) {
+        if above(self.coil, MAX_COIL) {
             out.push(format!(
                 "the tangent turns by {:.3} rad along the body (limit 2 pi): the body coils across itself",
                 self.coil
             ));
         }
-        if !(self.speed_body_lengths <= MAX_SPEED_BODY_LENGTHS) {
+        if above(self.speed_body_lengths, MAX_SPEED_BODY_LENGTHS) {
             out.push(format!(
                 "mean cycle speed {:.3} L/s is above the calibrated range (limit {MAX_SPEED_BODY_LENGTHS} L/s)",
                 self.speed_body_lengths

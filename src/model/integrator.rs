@@ -136,11 +136,14 @@ impl Dopri5 {
     /// Trial steps (accepted or rejected) allowed to cover `span` seconds: the
     /// fixed allowance plus the rate of [`BUDGET_STEPS_PER_SECOND`], scaled up
     /// for tolerances tighter than [`BUDGET_REFERENCE_TOL`] and never below ten
-    /// steps per `max_step`.
+    /// steps per `max_step`; and never more than the long-span limit
+    /// 100 000 + 10 span / max_step.
     fn step_budget(&self, span: f64) -> usize {
         let tolerance_factor = (BUDGET_REFERENCE_TOL / self.rel_tol).powf(0.2).max(1.0);
         let rate = (BUDGET_STEPS_PER_SECOND * tolerance_factor).max(10.0 / self.max_step);
-        (BUDGET_BASE_STEPS + span * rate).min(1e9) as usize
+        let per_second = BUDGET_BASE_STEPS + span * rate;
+        let long_span = 100_000.0 + (10.0 * span / self.max_step).min(1e8);
+        per_second.min(long_span) as usize
     }
 
     /// Scaled RMS norm of the local error estimate; infinite when anything is not finite.
