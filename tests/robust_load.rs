@@ -1,6 +1,6 @@
 //! Load (issue 5, item 4): 64 instances in 8 threads for 60 simulated seconds
 //! each give, bit for bit, the results of a single instance, and memory does
-//! not grow with the number of instances run.
+//! not grow from the first 32 instances to the next 32.
 mod robust_common;
 
 use robust_common::capi::{Fmu, OK};
@@ -30,17 +30,16 @@ fn rss_kib() -> u64 {
     resident * 4
 }
 
-#[test]
-fn sixty_four_instances_in_eight_threads_match_a_single_instance_bit_for_bit() {
-    let reference: Vec<Vec<u64>> = (0..4).map(sixty_seconds).collect();
-    let before = rss_kib();
-    let results: Vec<(usize, Vec<u64>)> = std::thread::scope(|scope| {
+/// 8 threads, each running 4 instances one after the other; instance
+/// numbers start at `first`.
+fn round_of_32(first: usize) -> Vec<(usize, Vec<u64>)> {
+    std::thread::scope(|scope| {
         let handles: Vec<_> = (0..8)
             .map(|thread| {
                 scope.spawn(move || {
-                    (0..8)
+                    (0..4)
                         .map(|k| {
-                            let i = thread * 8 + k;
+                            let i = first + thread * 4 + k;
                             (i, sixty_seconds(i))
                         })
                         .collect::<Vec<_>>()
@@ -51,9 +50,24 @@ fn sixty_four_instances_in_eight_threads_match_a_single_instance_bit_for_bit() {
             .into_iter()
             .flat_map(|h| h.join().expect("a thread panicked"))
             .collect()
-    });
-    let after = rss_kib();
-    eprintln!("RSS before the 64 instances {before} KiB, after {after} KiB");
+    })
+}
+
+/// Bound on RSS growth from the first round of 32 instances (the warm-up:
+/// thread stacks and the allocator's per-thread arenas) to the second.
+const GROWTH_BOUND_KIB: u64 = 2048;
+
+#[test]
+fn sixty_four_instances_in_eight_threads_match_a_single_instance_bit_for_bit() {
+    let reference: Vec<Vec<u64>> = (0..4).map(sixty_seconds).collect();
+    let start = rss_kib();
+    let mut results = round_of_32(0);
+    let warm = rss_kib();
+    results.extend(round_of_32(32));
+    let end = rss_kib();
+    eprintln!(
+        "RSS: {start} KiB before, {warm} KiB after 32 instances in 8 threads, {end} KiB after 64"
+    );
     assert_eq!(results.len(), 64);
     for (i, bits) in results {
         assert_eq!(
@@ -62,4 +76,8 @@ fn sixty_four_instances_in_eight_threads_match_a_single_instance_bit_for_bit() {
             "instance {i} differs from its single-instance run"
         );
     }
+    assert!(
+        end <= warm + GROWTH_BOUND_KIB,
+        "RSS grew from {warm} KiB to {end} KiB"
+    );
 }
