@@ -107,3 +107,49 @@ impl Envelope {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inside() -> Envelope {
+        Envelope {
+            max_turn_per_cell: 0.04,
+            cells_per_wavelength: 100.0,
+            fold: 0.04,
+            coil: 0.7,
+            speed_body_lengths: 0.78,
+        }
+    }
+
+    #[test]
+    fn the_default_gait_values_are_inside_and_each_limit_is_reported_by_name() {
+        assert!(inside().violations().is_empty());
+        let cases: [(fn(&mut Envelope), &str); 5] = [
+            (|e| e.max_turn_per_cell = 0.31, "within one cell"),
+            (|e| e.cells_per_wavelength = 9.9, "cells per wavelength"),
+            (|e| e.fold = 1.01, "folded"),
+            (|e| e.coil = 6.3, "coils"),
+            (|e| e.speed_body_lengths = 2.01, "calibrated range"),
+        ];
+        for (change, needle) in cases {
+            let mut e = inside();
+            change(&mut e);
+            let v = e.violations();
+            assert_eq!(v.len(), 1, "{v:?}");
+            assert!(v[0].contains(needle), "{v:?}");
+        }
+    }
+
+    #[test]
+    fn nan_indicators_count_as_outside() {
+        let e = Envelope {
+            max_turn_per_cell: f64::NAN,
+            cells_per_wavelength: f64::NAN,
+            fold: f64::NAN,
+            coil: f64::NAN,
+            speed_body_lengths: f64::NAN,
+        };
+        assert_eq!(e.violations().len(), 5);
+    }
+}
