@@ -125,7 +125,8 @@ mod tests {
     #[test]
     fn the_default_gait_values_are_inside_and_each_limit_is_reported_by_name() {
         assert!(inside().violations().is_empty());
-        let cases: [(fn(&mut Envelope), &str); 5] = [
+        type Change = fn(&mut Envelope);
+        let cases: [(Change, &str); 5] = [
             (|e| e.max_turn_per_cell = 0.31, "within one cell"),
             (|e| e.cells_per_wavelength = 9.9, "cells per wavelength"),
             (|e| e.fold = 1.01, "folded"),
