@@ -23,4 +23,5 @@ cargo fuzz build --sanitizer none fmi2_calls
 cargo fuzz run --sanitizer none fmi2_calls "$corpus" -- \
     -max_total_time="$seconds" -timeout=20 -max_len=4096 -rss_limit_mb=2048 \
     -print_final_stats=1
-cargo fuzz cmin --sanitizer none fmi2_calls "$corpus"
+# Edge coverage only (-use_counters=0): the same edges from a much smaller corpus.
+cargo fuzz cmin --sanitizer none fmi2_calls "$corpus" -- -use_counters=0
