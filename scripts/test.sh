@@ -2,8 +2,9 @@
 # Runs every test of the project, installing what the tests need:
 #   1. builds target/fmu/EelSwimmer.fmu and runs its default experiment (fmu-build),
 #   2. the Rust tests of the whole workspace, in release (importer tests load the FMU),
-#   3. the Python tests (fmpy) in .venv, created and filled from tests/python/requirements.txt,
-#   4. with fmi-sim (a Rust FMI importer from crates.io, pinned, --locked) installed into
+#   3. the memory check of the packaged library under valgrind (tests/valgrind/run.sh),
+#   4. the Python tests (fmpy) in .venv, created and filled from tests/python/requirements.txt,
+#   5. with fmi-sim (a Rust FMI importer from crates.io, pinned, --locked) installed into
 #      $EELSWIMMER_TOOLS (default ~/.cache/eelswimmer-tools, outside the clone so that a
 #      later run on the same machine finds it built); its build (bindgen) needs libclang,
 #      which the pinned libclang wheel in .venv provides, and the compiler's builtin
@@ -14,6 +15,7 @@ started=$SECONDS
 
 cargo run --release -p fmu-build
 cargo test --workspace --release
+tests/valgrind/run.sh
 
 if [[ ! -x .venv/bin/python ]]; then
     python3 -m venv .venv
