@@ -3,7 +3,6 @@
 mod common;
 
 use common::*;
-use eelswimmer::fmu::variables::{self, Causality, VarType, start_value};
 
 const H: f64 = 0.01;
 
@@ -171,18 +170,7 @@ fn reset_restores_the_state_right_after_instantiation() {
     // Instantiated again: reading is not allowed yet, setting up is.
     assert_eq!(inst.get_real(&[vr("body.length")]).0, ERROR);
     assert_eq!(inst.enter_init(), OK);
-    for v in variables::variables()
-        .iter()
-        .filter(|v| v.causality != Causality::Output)
-    {
-        let start = start_value(v).unwrap();
-        let got = match v.var_type {
-            VarType::Real => inst.reals(&[v.value_reference])[0],
-            VarType::Integer => f64::from(inst.get_integer(&[v.value_reference]).1[0]),
-            VarType::Boolean => f64::from(inst.get_boolean(&[v.value_reference]).1[0]),
-        };
-        assert_eq!(got.to_bits(), start.to_bits(), "{} after reset", v.name);
-    }
+    inst.assert_start_values("after reset");
     assert_eq!(inst.exit_init(), OK);
     assert_eq!(inst.real_status(LAST_SUCCESSFUL_TIME), (OK, 0.0));
     assert_eq!(run(&inst, 30), reference, "no stop time, start 0, defaults");

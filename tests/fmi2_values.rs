@@ -3,7 +3,7 @@
 mod common;
 
 use common::*;
-use eelswimmer::fmu::variables::{self, Access, start_value};
+use eelswimmer::fmu::variables::{self, Access};
 use eelswimmer::{GaitInputs, Params, Swimmer};
 use std::ptr::{null, null_mut};
 
@@ -214,18 +214,5 @@ fn outputs_in_initialization_mode_are_the_initial_state_of_the_model() {
 
 #[test]
 fn every_parameter_and_input_reads_back_its_start_value() {
-    use variables::{Causality, VarType};
-    let inst = in_init();
-    for v in variables::variables()
-        .iter()
-        .filter(|v| v.causality != Causality::Output)
-    {
-        let start = start_value(v).unwrap();
-        let got = match v.var_type {
-            VarType::Real => inst.reals(&[v.value_reference])[0],
-            VarType::Integer => f64::from(inst.get_integer(&[v.value_reference]).1[0]),
-            VarType::Boolean => f64::from(inst.get_boolean(&[v.value_reference]).1[0]),
-        };
-        assert_eq!(got.to_bits(), start.to_bits(), "{}", v.name);
-    }
+    in_init().assert_start_values("in initialisation mode");
 }

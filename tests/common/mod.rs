@@ -413,6 +413,23 @@ impl Instance {
         (s, out)
     }
 
+    /// Asserts that every parameter and input reads back its start value, bit for bit.
+    pub fn assert_start_values(&self, context: &str) {
+        use eelswimmer::fmu::variables::{self, Causality, VarType, start_value};
+        for v in variables::variables()
+            .iter()
+            .filter(|v| v.causality != Causality::Output)
+        {
+            let start = start_value(v).unwrap();
+            let got = match v.var_type {
+                VarType::Real => self.reals(&[v.value_reference])[0],
+                VarType::Integer => f64::from(self.get_integer(&[v.value_reference]).1[0]),
+                VarType::Boolean => f64::from(self.get_boolean(&[v.value_reference]).1[0]),
+            };
+            assert_eq!(got.to_bits(), start.to_bits(), "{} {context}", v.name);
+        }
+    }
+
     pub fn get_state(&self) -> (Status, FmuState) {
         let mut state: FmuState = std::ptr::null_mut();
         // SAFETY: valid out-pointer.
