@@ -25,6 +25,19 @@ pub enum State {
 pub struct Mask(u16);
 
 impl State {
+    /// Every state, in declaration order.
+    pub const ALL: [State; 9] = [
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepInProgress,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+        Fatal,
+    ];
+
     pub const fn bit(self) -> Mask {
         Mask(1 << self as u16)
     }
@@ -55,16 +68,7 @@ const fn mask(states: &[State]) -> Mask {
 }
 
 /// Every state an instance can be in short of fatal.
-const ALIVE: Mask = mask(&[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepInProgress,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-]);
+const ALIVE: Mask = mask(&State::ALL).without(Fatal);
 /// Where the standard lets an instance be freed, reset, or its FMU state handled.
 const SETTLED: Mask = ALIVE.without(StepInProgress);
 /// Where variables (and directional derivatives) may be read.
@@ -310,18 +314,7 @@ mod tests {
 
     #[test]
     fn do_step_is_allowed_only_at_a_communication_point() {
-        let states = [
-            Instantiated,
-            InitializationMode,
-            StepComplete,
-            StepInProgress,
-            StepFailed,
-            StepCanceled,
-            Terminated,
-            Error,
-            Fatal,
-        ];
-        let allowed: Vec<_> = states
+        let allowed: Vec<_> = State::ALL
             .iter()
             .filter(|s| Function::DoStep.allowed_in(**s))
             .collect();
