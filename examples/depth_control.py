@@ -379,33 +379,15 @@ def closed_loop(fmu, depth_design: DepthDesign, heading_design: hc.Design, profi
     return {k: np.array(v) for k, v in rec.items()}
 
 
-def settling_times(t: np.ndarray, signal: np.ndarray, setpoints: list[float],
-                   starts: list[float], tolerance: float) -> list[float | None]:
-    """For each set-point segment: time after its start from which `signal` stays within
-    `tolerance` of the set-point until the segment ends (None if it is not inside at the end)."""
-    result = []
-    ends = starts[1:] + [t[-1] + 1e-9]
-    for start, end, target in zip(starts, ends, setpoints):
-        seg = (t >= start - 1e-9) & (t < end - 1e-9)
-        inside = np.abs(signal[seg] - target) <= tolerance
-        if not inside[-1]:
-            result.append(None)
-            continue
-        outside = np.nonzero(~inside)[0]
-        first_in = 0 if outside.size == 0 else outside[-1] + 1
-        result.append(float(t[seg][first_in] - start))
-    return result
-
-
 def measured_settling(rec, profile=PROFILE) -> dict[str, list[float | None]]:
     starts = [p[0] for p in profile]
     depth = [p[1] for p in profile]
     heading = [p[2] for p in profile]
     t = rec["time"]
     return {
-        "depth": settling_times(t, rec["head.z"], depth, starts, DEPTH_TOLERANCE),
-        "mean_depth": settling_times(t, rec["mean_depth"], depth, starts, DEPTH_TOLERANCE),
-        "heading": settling_times(t, np.degrees(rec["head.heading"]), heading, starts,
+        "depth": hc.segment_settling(t, rec["head.z"], depth, starts, DEPTH_TOLERANCE),
+        "mean_depth": hc.segment_settling(t, rec["mean_depth"], depth, starts, DEPTH_TOLERANCE),
+        "heading": hc.segment_settling(t, np.degrees(rec["head.heading"]), heading, starts,
                                   HEADING_TOLERANCE_DEG),
     }
 

@@ -226,15 +226,15 @@ def closed_loop(fmu, d: Design, profile=PROFILE, stop_time: float = STOP_TIME, h
     return {k: np.array(v) for k, v in rec.items()}
 
 
-def settling_times(rec, profile=PROFILE, tolerance_deg: float = TOLERANCE_DEG, signal="heading"):
+def segment_settling(t: np.ndarray, signal: np.ndarray, setpoints: list[float],
+                     starts: list[float], tolerance: float) -> list[float | None]:
     """For each set-point segment: time after its start from which `signal` stays within
-    tolerance of the set-point until the segment ends (None if it never does)."""
+    `tolerance` of the set-point until the segment ends (None if it is not inside at the end)."""
     result = []
-    t = rec["time"]
-    ends = [p[0] for p in profile[1:]] + [t[-1] + 1e-9]
-    for (start, deg), end in zip(profile, ends):
+    ends = starts[1:] + [t[-1] + 1e-9]
+    for start, end, target in zip(starts, ends, setpoints):
         seg = (t >= start - 1e-9) & (t < end - 1e-9)
-        inside = np.abs(np.degrees(rec[signal][seg]) - deg) <= tolerance_deg
+        inside = np.abs(signal[seg] - target) <= tolerance
         if not inside[-1]:
             result.append(None)
             continue
@@ -242,6 +242,12 @@ def settling_times(rec, profile=PROFILE, tolerance_deg: float = TOLERANCE_DEG, s
         first_in = 0 if outside.size == 0 else outside[-1] + 1
         result.append(float(t[seg][first_in] - start))
     return result
+
+
+def settling_times(rec, profile=PROFILE, tolerance_deg: float = TOLERANCE_DEG, signal="heading"):
+    """Settling of the heading `signal` (rad) into each segment of `profile` (start, degrees)."""
+    return segment_settling(rec["time"], np.degrees(rec[signal]), [p[1] for p in profile],
+                            [p[0] for p in profile], tolerance_deg)
 
 
 def plot(rec, path: Path, profile=PROFILE,

@@ -705,8 +705,24 @@ fn main() {
         log.lines().map(|l| format!("- {l}\n")).collect::<String>()
     );
     std::fs::write(Path::new(OUT).join("table.md"), &text).expect("writes");
+    splice_into_page(&text);
     print!("{text}");
     println!("done in {:.0} s", started.elapsed().as_secs_f64());
+}
+
+/// Between these two lines `docs/validation.md` holds the table as this run wrote it,
+/// so that the page cannot fall behind the program.
+const PAGE: &str = "docs/validation.md";
+const PAGE_BEGIN: &str = "<!-- table: begin -->";
+const PAGE_END: &str = "<!-- table: end -->";
+
+fn splice_into_page(table: &str) {
+    let page = std::fs::read_to_string(PAGE).expect("reads docs/validation.md");
+    let (Some(begin), Some(end)) = (page.find(PAGE_BEGIN), page.find(PAGE_END)) else {
+        panic!("{PAGE} lacks the lines {PAGE_BEGIN} and {PAGE_END}");
+    };
+    let spliced = format!("{}{PAGE_BEGIN}\n{table}{}", &page[..begin], &page[end..]);
+    std::fs::write(PAGE, spliced).expect("writes docs/validation.md");
 }
 
 #[cfg(test)]

@@ -66,6 +66,6 @@ def test_writes_a_png(summary):
 def test_settling_times_detect_a_depth_that_never_arrives():
     t = np.arange(0, 10, 0.05)
     z = np.zeros_like(t)
-    assert dc.settling_times(t, z, [0.0, -0.5], [0.0, 5.0], 0.05) == [0.0, None]
+    assert dc.hc.segment_settling(t, z, [0.0, -0.5], [0.0, 5.0], 0.05) == [0.0, None]
     z[t >= 7.0] = -0.48
-    assert dc.settling_times(t, z, [0.0, -0.5], [0.0, 5.0], 0.05) == [0.0, pytest.approx(2.0)]
+    assert dc.hc.segment_settling(t, z, [0.0, -0.5], [0.0, 5.0], 0.05) == [0.0, pytest.approx(2.0)]
