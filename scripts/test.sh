@@ -14,7 +14,8 @@
 #      which the pinned libclang wheel in .venv provides, and the compiler's builtin
 #      headers (stddef.h), which the wheel lacks: gcc's are used,
 #   6. the other platforms' libraries under wine and qemu, compared bit for bit with
-#      linux64 (tests/cross/run.sh).
+#      linux64 (tests/cross/run.sh),
+#   7. a second clone of HEAD builds byte-identical FMUs (tests/reproducible/run.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 started=$SECONDS
@@ -42,4 +43,6 @@ tests/python/run_each.sh
 tests/valgrind/python.sh
 # The win64 and aarch64 libraries under wine and qemu, compared with linux64 bit for bit.
 tests/cross/run.sh
+# Two clones, byte-identical FMI 2 and FMI 3 archives.
+tests/reproducible/run.sh
 echo "scripts/test.sh: all tests passed in $((SECONDS - started)) s"

@@ -25,8 +25,13 @@ mkdir -p "$(dirname "$clone")"
 git clone --quiet --no-hardlinks . "$clone"
 
 out="$clone/fmu/EelSwimmer.fmu"
-(cd "$clone" && CARGO_TARGET_DIR="$tools/reproducible-target" \
-    cargo run --quiet --release -p fmu-build -- --no-run --out "$out" >/dev/null)
+log="$(dirname "$clone")/build.log"
+if ! (cd "$clone" && CARGO_TARGET_DIR="$tools/reproducible-target" \
+    cargo run --release -p fmu-build -- --no-run --out "$out") >"$log" 2>&1; then
+    cat "$log" >&2
+    echo "tests/reproducible: FAILED: the second clone did not build (log above)" >&2
+    exit 1
+fi
 
 theirs=("$out" "$clone/fmu/fmi3/EelSwimmer.fmu")
 status=0
