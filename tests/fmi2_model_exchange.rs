@@ -372,7 +372,7 @@ fn directional_derivative_cost_in_right_hand_sides() {
 
 /// Every Real input's value reference, in `GaitInputs::to_array` order.
 fn all_inputs() -> Vec<Vr> {
-    (100..113).collect()
+    (100..100 + eelswimmer::model::gait::N_FILTERS as Vr).collect()
 }
 
 /// The non-zero pattern of d(derivatives)/d(states, inputs) by AD, one column
@@ -411,10 +411,10 @@ fn jacobian_pattern(inst: &Instance, points: usize, rng: &mut Random) -> Vec<Vec
 }
 
 #[test]
-fn the_declared_derivative_dependencies_are_the_jacobians_sparsity_over_both_gait_laws() {
+fn the_declared_derivative_dependencies_are_the_jacobians_sparsity_over_all_gait_laws() {
     let mut rng = Random(11);
     let mut union = vec![Vec::<Vr>::new(); STATES];
-    for law in [1, 2] {
+    for law in [1, 2, 3, 4] {
         let inst = me_instance();
         assert_eq!(inst.set_integer(&[vr("gait.law")], &[law]), OK);
         assert_eq!(inst.setup(0.0, None), OK);
@@ -469,7 +469,12 @@ fn dual_evaluation_cost_in_plain_evaluations() {
     let rhs = start.elapsed().as_secs_f64() / n as f64;
     let start = std::time::Instant::now();
     for _ in 0..n {
-        std::hint::black_box(tangent.directional(std::hint::black_box(&y), &u, &seed, &[0.0; 13]));
+        std::hint::black_box(tangent.directional(
+            std::hint::black_box(&y),
+            &u,
+            &seed,
+            &[0.0; eelswimmer::model::gait::N_FILTERS],
+        ));
     }
     let dual = start.elapsed().as_secs_f64() / n as f64;
     println!(

@@ -279,6 +279,57 @@ mod tests {
     }
 
     #[test]
+    fn carling_example_is_law_three_with_a_linear_envelope() {
+        let config = RunConfig::from_toml(include_str!("../../examples/carling.toml")).unwrap();
+        assert_eq!(
+            config.params.gait.law,
+            eelswimmer::model::GaitLaw::PolynomialEnvelope
+        );
+        let i = &config.inputs;
+        assert_eq!(
+            (i.envelope_c0, i.envelope_c1, i.envelope_c2),
+            (0.03125, 1.0, 0.0)
+        );
+        check_inputs(i).unwrap();
+    }
+
+    #[test]
+    fn law_four_control_points_are_read_and_scheduled_whole() {
+        let config = RunConfig::from_toml(
+            "[gait]\nlaw = \"control_points\"\n[inputs]\ncurvature = [1, 2, 3, 4, 5, 6, 7, 8]\n\
+             [[schedule]]\ntime = 1.0\ncurvature = [0, 0, 0, 0, 0, 0, 0, -2.5]\n",
+        )
+        .unwrap();
+        assert_eq!(
+            config.params.gait.law,
+            eelswimmer::model::GaitLaw::ControlPoints
+        );
+        assert_eq!(
+            config.inputs.curvature,
+            [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]
+        );
+        let switches = resolve_schedule(config.inputs, &config.schedule, 0.01).unwrap();
+        assert_eq!(switches[0].inputs.curvature[7], -2.5);
+        // Seven values are not eight.
+        assert!(RunConfig::from_toml("[inputs]\ncurvature = [1, 2, 3, 4, 5, 6, 7]\n").is_err());
+        // A singular envelope is refused with its names.
+        let bad = GaitInputs {
+            envelope_c0: 1.0,
+            envelope_c1: -1.0,
+            ..GaitInputs::default()
+        };
+        let e = check_inputs(&bad).unwrap_err().to_string();
+        assert!(e.contains("gait.envelope_c1 = -1"), "{e}");
+        // Out of the table's range: named by its FMU name.
+        let far = GaitInputs {
+            curvature: [0.0, 0.0, 0.0, 0.0, 0.0, 60.0, 0.0, 0.0],
+            ..GaitInputs::default()
+        };
+        let e = check_inputs(&far).unwrap_err().to_string();
+        assert!(e.contains("gait.curvature[6]") && e.contains("60"), "{e}");
+    }
+
+    #[test]
     fn out_of_range_inputs_are_rejected_with_the_variable_name() {
         let inputs = GaitInputs {
             amplitude: 0.7,

@@ -79,7 +79,8 @@ pub struct SimulateArgs {
     /// K_dive: uniform vertical curvature, 1/m (> 0 dives).
     #[arg(long, allow_negative_numbers = true)]
     pub dive_curvature: Option<f64>,
-    /// Curvature law: 1 lateral deflection (Tytell), 2 curvature wave.
+    /// Curvature law: 1 lateral deflection (Tytell), 2 curvature wave, 3 polynomial
+    /// envelope, 4 curvature at eight control points (set in the config's [inputs]).
     #[arg(long, allow_negative_numbers = true)]
     pub law: Option<i32>,
     /// N: number of cells along the body.
@@ -344,6 +345,11 @@ fn gait_title(swimmer: &Swimmer, changes: usize) -> String {
     let shape = match law {
         GaitLaw::LateralDeflection => format!("A = {} m", g.amplitude),
         GaitLaw::CurvatureWave => format!("K0 = {} 1/m", g.curvature_amplitude),
+        GaitLaw::PolynomialEnvelope => format!(
+            "A = {} m, envelope ({}, {}, {})",
+            g.amplitude, g.envelope_c0, g.envelope_c1, g.envelope_c2
+        ),
+        GaitLaw::ControlPoints => format!("K at the control points {:?} 1/m", g.curvature),
     };
     let mut title = format!(
         "law {}: {shape}, alpha = {}, lambda = {} m, f = {:.4} Hz, K_turn = {} 1/m",
@@ -364,8 +370,10 @@ fn gait_title(swimmer: &Swimmer, changes: usize) -> String {
 /// The out-of-plane inputs that are not zero, for the title.
 fn vertical_gait_terms(g: &GaitInputs, law: GaitLaw) -> String {
     let pitch_shape = match law {
-        GaitLaw::LateralDeflection => ("B", g.pitch_amplitude, "m"),
+        GaitLaw::LateralDeflection | GaitLaw::PolynomialEnvelope => ("B", g.pitch_amplitude, "m"),
         GaitLaw::CurvatureWave => ("K0_pitch", g.pitch_curvature_amplitude, "1/m"),
+        // Law 4's pitch plane has the dive curvature alone, listed below.
+        GaitLaw::ControlPoints => ("B (unused by law 4)", 0.0, "m"),
     };
     let terms = [
         pitch_shape,

@@ -206,6 +206,7 @@ fn model_variables(w: &mut W, vars: &[Variable3]) {
         match v.dimension {
             None => empty(w, element, &attrs),
             Some(n) => {
+                let attrs = with_array_start(attrs, v.variable.value_reference);
                 let start = BytesStart::new(element)
                     .with_attributes(attrs.iter().map(|(k, v)| (*k, v.as_str())));
                 w.write_event(Event::Start(start)).expect(VEC_WRITE);
@@ -215,6 +216,27 @@ fn model_variables(w: &mut W, vars: &[Variable3]) {
         }
     }
     close(w, "ModelVariables");
+}
+
+/// An array's `start` holds every element's start value, in element order (FMI 3.0
+/// section 2.4.7.5: an array's start values are listed in row-major order), where a
+/// scalar's holds one; arrays without a start (outputs) are left as they are.
+fn with_array_start(
+    mut attrs: Vec<(&'static str, String)>,
+    value_reference: u32,
+) -> Vec<(&'static str, String)> {
+    let array = arrays::find(value_reference).expect("a Dimension belongs to an array variable");
+    if let Some((_, start)) = attrs.iter_mut().find(|(k, _)| *k == "start") {
+        let values: Vec<String> = array
+            .elements
+            .iter()
+            .map(|e| {
+                real(table::start_value(e).expect("the elements of an array with a start have one"))
+            })
+            .collect();
+        *start = values.join(" ");
+    }
+    attrs
 }
 
 /// Common attributes, then the type's, in schema order. Only floats have a
@@ -281,16 +303,22 @@ mod tests {
         let names: Vec<_> = arrays.iter().map(|v| v.variable.name.as_str()).collect();
         assert_eq!(
             names,
-            ["torque.bending", "torque.pitch_bending", "torque.torsion"]
+            [
+                "gait.curvature",
+                "torque.bending",
+                "torque.pitch_bending",
+                "torque.torsion"
+            ]
         );
-        assert!(arrays.iter().all(|a| a.dimension == Some(9)));
+        assert_eq!(arrays[0].dimension, Some(8));
+        assert!(arrays[1..].iter().all(|a| a.dimension == Some(9)));
         let locals = md
             .variables
             .iter()
             .filter(|v| v.causality == Causality::Local)
             .count();
         assert!(locals > 0, "the Model Exchange states are in the table");
-        assert_eq!(vars.len(), md.variables.len() - locals - 3 * 9 + 3);
+        assert_eq!(vars.len(), md.variables.len() - locals - 8 - 3 * 9 + 4);
         assert!(
             vars.iter()
                 .all(|v| v.variable.causality != Causality::Local)
@@ -320,5 +348,11 @@ mod tests {
         assert!(xml.contains(r#"canGetAndSetFMUState="true""#));
         assert!(xml.contains(r#"<Output valueReference="500"/>"#));
         assert!(xml.contains(r#"<InitialUnknown valueReference="502"/>"#));
+        // An input array starts with every element's start value.
+        assert!(xml.contains(r#"name="gait.curvature" valueReference="503""#));
+        assert!(
+            xml.contains(r#"start="0 0 0 0 0 0 0 0""#),
+            "the eight starts"
+        );
     }
 }

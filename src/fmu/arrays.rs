@@ -3,9 +3,6 @@
 //! Only a name and a value reference are declared here; everything else
 //! (unit, causality, variability, the elements' value references) is read
 //! from the rows, so the two views cannot disagree.
-//!
-//! `gait.curvature` (curvature control points) is not here: the table has no
-//! such inputs yet.
 use std::sync::OnceLock;
 
 use super::variables::{self, Variable};
@@ -40,6 +37,11 @@ const DECLARED: &[(&str, u32, &str)] = &[
         "torque.torsion",
         502,
         "Torsional moments C.t1 at X = 0.1 L, 0.2 L, ..., 0.9 L",
+    ),
+    (
+        "gait.curvature",
+        503,
+        "Law 4: yaw-plane curvatures at the eight control points X = 0, L/7, ..., L, interpolated by a not-a-knot cubic spline",
     ),
 ];
 
@@ -94,9 +96,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn each_array_has_nine_elements_of_one_unit_and_causality() {
+    fn each_array_has_its_elements_of_one_unit_and_causality() {
         for a in arrays() {
-            assert_eq!(a.elements.len(), 9, "{}", a.name);
+            let expected = if a.name == "gait.curvature" { 8 } else { 9 };
+            assert_eq!(a.elements.len(), expected, "{}", a.name);
             let first = a.elements[0];
             for e in &a.elements {
                 assert_eq!(

@@ -37,7 +37,7 @@ pub fn nominal(i: usize) -> f64 {
 const FIRST_INPUT: u32 = 100;
 
 /// What the derivative of state `i` depends on, as value references of states
-/// (300..) and inputs (100..112), from the structure of the model: positions,
+/// (300..) and inputs (100..123), from the structure of the model: positions,
 /// the filters and the water displacement are integrals of one state each; the
 /// quaternion turns with w0; the phase advances with the filtered frequency;
 /// the filters' rates follow their own value, rate and input; the head's
@@ -46,16 +46,16 @@ const FIRST_INPUT: u32 = 100;
 /// translation and does not feed the integrals back), and on the inputs of the
 /// shape only (the shape's acceleration takes the second derivative of its
 /// filters, hence their inputs; the frequency and the current enter through
-/// their filtered value and rate alone). The union over both gait laws: a law
+/// their filtered value and rate alone). The union over all gait laws: a law
 /// that ignores some filter still declares it.
 pub fn derivative_dependencies(i: usize) -> Vec<u32> {
     let st = |r: std::ops::Range<usize>| r.map(|j| FIRST_STATE + j as u32).collect::<Vec<_>>();
     let frequency = 4;
     let current = 10;
     let shape_inputs = || {
-        (0..current as u32)
-            .filter(|&k| k != frequency as u32)
-            .map(|k| FIRST_INPUT + k)
+        (0..N_FILTERS)
+            .filter(|&k| k != frequency && !(current..current + 3).contains(&k))
+            .map(|k| FIRST_INPUT + k as u32)
             .collect::<Vec<_>>()
     };
     match i {

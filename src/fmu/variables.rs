@@ -335,12 +335,9 @@ fn law_code(p: &Params) -> f64 {
 }
 
 fn set_law(p: &mut Params, v: f64) {
-    // Range-checked by the caller against min/max 1..2 before this runs.
-    p.gait.law = if v == 2.0 {
-        GaitLaw::CurvatureWave
-    } else {
-        GaitLaw::LateralDeflection
-    };
+    // Range-checked by the caller against min/max 1..4 before this runs, so the
+    // fallback (keeping the law) is never taken.
+    p.gait.law = GaitLaw::from_code(v as i32).unwrap_or(p.gait.law);
 }
 
 fn tail_force(p: &Params) -> f64 {
@@ -385,8 +382,8 @@ static TABLE: &[Variable] = &[
         start: None,
         unit: None,
         min: Some(1.0),
-        max: Some(2.0),
-        description: "Curvature law: 1 lateral deflection (Tytell), 2 curvature wave",
+        max: Some(4.0),
+        description: "Curvature law: 1 lateral deflection (Tytell), 2 curvature wave, 3 polynomial envelope (deflection A E(X/L) sin), 4 curvature at eight control points (not-a-knot cubic spline)",
         access: Access::Parameter {
             get: law_code,
             set: set_law,
@@ -415,19 +412,30 @@ static TABLE: &[Variable] = &[
     param!("initial.pitch", 30, Real, Fixed, Some("rad"), Some(-std::f64::consts::FRAC_PI_2), Some(std::f64::consts::FRAC_PI_2), "Initial pitch of the nose direction, nose up positive", p => p.initial.pitch),
     param!("initial.roll", 31, Real, Fixed, Some("rad"), Some(-1e3), Some(1e3), "Initial roll about the nose direction, right side down positive", p => p.initial.roll),
     param!("hydro.cf_scale", 40, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Multiplier of the friction law C_f (both regimes), fitted by eel calibrate", p => p.hydro.cf_scale),
-    input!("gait.amplitude", 100, "m", -0.5, 0.5, "A: lateral-deflection amplitude (law 1)", g => g.amplitude),
+    input!("gait.amplitude", 100, "m", -0.5, 0.5, "A: lateral-deflection amplitude (laws 1 and 3)", g => g.amplitude),
     input!("gait.curvature_amplitude", 101, "1/m", -50.0, 50.0, "K0: curvature amplitude (law 2)", g => g.curvature_amplitude),
-    input!("gait.alpha", 102, "1", -10.0, 10.0, "alpha: envelope growth towards the tail (both laws)", g => g.alpha),
-    input!("gait.wavelength", 103, "m", 0.01, 100.0, "lambda: wavelength (both laws)", g => g.wavelength),
-    input!("gait.frequency", 104, "Hz", -10.0, 10.0, "f = 1/T; negative: the wave travels head-wards; 0: the shape freezes", g => g.frequency),
-    input!("gait.turn_curvature", 105, "1/m", -20.0, 20.0, "K_turn: uniform curvature added to the wave (both laws)", g => g.turn_curvature),
-    input!("gait.pitch_amplitude", 106, "m", -0.5, 0.5, "B: vertical deflection amplitude (law 1, pitch plane)", g => g.pitch_amplitude),
+    input!("gait.alpha", 102, "1", -10.0, 10.0, "alpha: exponential envelope growth towards the tail (laws 1 and 2)", g => g.alpha),
+    input!("gait.wavelength", 103, "m", 0.01, 100.0, "lambda: wavelength (laws 1 to 3)", g => g.wavelength),
+    input!("gait.frequency", 104, "Hz", -10.0, 10.0, "f = 1/T (laws 1 to 3; under law 4 it only paces the phase and so the cycle outputs); negative: the wave travels head-wards; 0: the shape freezes", g => g.frequency),
+    input!("gait.turn_curvature", 105, "1/m", -20.0, 20.0, "K_turn: uniform curvature added to the yaw plane (all laws)", g => g.turn_curvature),
+    input!("gait.pitch_amplitude", 106, "m", -0.5, 0.5, "B: vertical deflection amplitude (laws 1 and 3, pitch plane)", g => g.pitch_amplitude),
     input!("gait.pitch_curvature_amplitude", 107, "1/m", -50.0, 50.0, "K0_p: pitch-plane curvature amplitude (law 2)", g => g.pitch_curvature_amplitude),
-    input!("gait.pitch_phase", 108, "rad", -1e3, 1e3, "phi_p: phase lag of the pitch wave behind the yaw wave", g => g.pitch_phase),
-    input!("gait.dive_curvature", 109, "1/m", -20.0, 20.0, "K_dive: uniform pitch-plane curvature; positive dives", g => g.dive_curvature),
+    input!("gait.pitch_phase", 108, "rad", -1e3, 1e3, "phi_p: phase lag of the pitch wave behind the yaw wave (laws 1 to 3)", g => g.pitch_phase),
+    input!("gait.dive_curvature", 109, "1/m", -20.0, 20.0, "K_dive: uniform pitch-plane curvature, all laws (under law 4 the pitch plane's only curvature); positive dives", g => g.dive_curvature),
     input!("water.current_x", 110, "m/s", -10.0, 10.0, "U_c x: the water's velocity, world frame", g => g.current_x),
     input!("water.current_y", 111, "m/s", -10.0, 10.0, "U_c y: the water's velocity, world frame", g => g.current_y),
     input!("water.current_z", 112, "m/s", -10.0, 10.0, "U_c z: the water's velocity, world frame (e3 up)", g => g.current_z),
+    input!("gait.envelope_c0", 113, "1", -100.0, 100.0, "e0 of law 3's envelope E(s) = (e0 + e1 s + e2 s^2) / (e0 + e1 + e2), s = X/L; e0 + e1 + e2 must be > 0 and >= 1e-3 (|e0| + |e1| + |e2|)", g => g.envelope_c0),
+    input!("gait.envelope_c1", 114, "1", -100.0, 100.0, "e1 of law 3's envelope (see gait.envelope_c0)", g => g.envelope_c1),
+    input!("gait.envelope_c2", 115, "1", -100.0, 100.0, "e2 of law 3's envelope (see gait.envelope_c0)", g => g.envelope_c2),
+    input!("gait.curvature[1]", 116, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 1 (nose), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[0]),
+    input!("gait.curvature[2]", 117, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 2 (X = 1 L / 7), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[1]),
+    input!("gait.curvature[3]", 118, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 3 (X = 2 L / 7), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[2]),
+    input!("gait.curvature[4]", 119, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 4 (X = 3 L / 7), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[3]),
+    input!("gait.curvature[5]", 120, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 5 (X = 4 L / 7), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[4]),
+    input!("gait.curvature[6]", 121, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 6 (X = 5 L / 7), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[5]),
+    input!("gait.curvature[7]", 122, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 7 (X = 6 L / 7), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[6]),
+    input!("gait.curvature[8]", 123, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 8 (tail tip), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[7]),
     output!("head.x", 200, Real, Continuous, Some("m"), "Nose position x", o => o.head_x),
     output!("head.y", 201, Real, Continuous, Some("m"), "Nose position y", o => o.head_y),
     output!("head.heading", 202, Real, Continuous, Some("rad"), "Yaw of the nose direction, unwrapped", o => o.heading),
@@ -673,128 +681,282 @@ static TABLE: &[Variable] = &[
         "Filtered gait input current_z"
     ),
     state!(
-        "state.filter_rate.amplitude",
+        "state.filter.envelope_c0",
         327,
         27,
+        Some("1"),
+        "Filtered gait input envelope_c0"
+    ),
+    state!(
+        "state.filter.envelope_c1",
+        328,
+        28,
+        Some("1"),
+        "Filtered gait input envelope_c1"
+    ),
+    state!(
+        "state.filter.envelope_c2",
+        329,
+        29,
+        Some("1"),
+        "Filtered gait input envelope_c2"
+    ),
+    state!(
+        "state.filter.curvature[1]",
+        330,
+        30,
+        Some("1/m"),
+        "Filtered gait input curvature[1]"
+    ),
+    state!(
+        "state.filter.curvature[2]",
+        331,
+        31,
+        Some("1/m"),
+        "Filtered gait input curvature[2]"
+    ),
+    state!(
+        "state.filter.curvature[3]",
+        332,
+        32,
+        Some("1/m"),
+        "Filtered gait input curvature[3]"
+    ),
+    state!(
+        "state.filter.curvature[4]",
+        333,
+        33,
+        Some("1/m"),
+        "Filtered gait input curvature[4]"
+    ),
+    state!(
+        "state.filter.curvature[5]",
+        334,
+        34,
+        Some("1/m"),
+        "Filtered gait input curvature[5]"
+    ),
+    state!(
+        "state.filter.curvature[6]",
+        335,
+        35,
+        Some("1/m"),
+        "Filtered gait input curvature[6]"
+    ),
+    state!(
+        "state.filter.curvature[7]",
+        336,
+        36,
+        Some("1/m"),
+        "Filtered gait input curvature[7]"
+    ),
+    state!(
+        "state.filter.curvature[8]",
+        337,
+        37,
+        Some("1/m"),
+        "Filtered gait input curvature[8]"
+    ),
+    state!(
+        "state.filter_rate.amplitude",
+        338,
+        38,
         None,
         "Rate of the filtered gait input amplitude"
     ),
     state!(
         "state.filter_rate.curvature_amplitude",
-        328,
-        28,
+        339,
+        39,
         None,
         "Rate of the filtered gait input curvature_amplitude"
     ),
     state!(
         "state.filter_rate.alpha",
-        329,
-        29,
+        340,
+        40,
         None,
         "Rate of the filtered gait input alpha"
     ),
     state!(
         "state.filter_rate.wavelength",
-        330,
-        30,
+        341,
+        41,
         None,
         "Rate of the filtered gait input wavelength"
     ),
     state!(
         "state.filter_rate.frequency",
-        331,
-        31,
+        342,
+        42,
         None,
         "Rate of the filtered gait input frequency"
     ),
     state!(
         "state.filter_rate.turn_curvature",
-        332,
-        32,
+        343,
+        43,
         None,
         "Rate of the filtered gait input turn_curvature"
     ),
     state!(
         "state.filter_rate.pitch_amplitude",
-        333,
-        33,
+        344,
+        44,
         None,
         "Rate of the filtered gait input pitch_amplitude"
     ),
     state!(
         "state.filter_rate.pitch_curvature_amplitude",
-        334,
-        34,
+        345,
+        45,
         None,
         "Rate of the filtered gait input pitch_curvature_amplitude"
     ),
     state!(
         "state.filter_rate.pitch_phase",
-        335,
-        35,
+        346,
+        46,
         None,
         "Rate of the filtered gait input pitch_phase"
     ),
     state!(
         "state.filter_rate.dive_curvature",
-        336,
-        36,
+        347,
+        47,
         None,
         "Rate of the filtered gait input dive_curvature"
     ),
     state!(
         "state.filter_rate.current_x",
-        337,
-        37,
+        348,
+        48,
         None,
         "Rate of the filtered gait input current_x"
     ),
     state!(
         "state.filter_rate.current_y",
-        338,
-        38,
+        349,
+        49,
         None,
         "Rate of the filtered gait input current_y"
     ),
     state!(
         "state.filter_rate.current_z",
-        339,
-        39,
+        350,
+        50,
         None,
         "Rate of the filtered gait input current_z"
     ),
     state!(
+        "state.filter_rate.envelope_c0",
+        351,
+        51,
+        None,
+        "Rate of the filtered gait input envelope_c0"
+    ),
+    state!(
+        "state.filter_rate.envelope_c1",
+        352,
+        52,
+        None,
+        "Rate of the filtered gait input envelope_c1"
+    ),
+    state!(
+        "state.filter_rate.envelope_c2",
+        353,
+        53,
+        None,
+        "Rate of the filtered gait input envelope_c2"
+    ),
+    state!(
+        "state.filter_rate.curvature[1]",
+        354,
+        54,
+        None,
+        "Rate of the filtered gait input curvature[1]"
+    ),
+    state!(
+        "state.filter_rate.curvature[2]",
+        355,
+        55,
+        None,
+        "Rate of the filtered gait input curvature[2]"
+    ),
+    state!(
+        "state.filter_rate.curvature[3]",
+        356,
+        56,
+        None,
+        "Rate of the filtered gait input curvature[3]"
+    ),
+    state!(
+        "state.filter_rate.curvature[4]",
+        357,
+        57,
+        None,
+        "Rate of the filtered gait input curvature[4]"
+    ),
+    state!(
+        "state.filter_rate.curvature[5]",
+        358,
+        58,
+        None,
+        "Rate of the filtered gait input curvature[5]"
+    ),
+    state!(
+        "state.filter_rate.curvature[6]",
+        359,
+        59,
+        None,
+        "Rate of the filtered gait input curvature[6]"
+    ),
+    state!(
+        "state.filter_rate.curvature[7]",
+        360,
+        60,
+        None,
+        "Rate of the filtered gait input curvature[7]"
+    ),
+    state!(
+        "state.filter_rate.curvature[8]",
+        361,
+        61,
+        None,
+        "Rate of the filtered gait input curvature[8]"
+    ),
+    state!(
         "state.energy.fluid",
-        340,
-        40,
+        362,
+        62,
         Some("J"),
         "E_f: time integral of P_f"
     ),
     state!(
         "state.energy.actuation",
-        341,
-        41,
+        363,
+        63,
         Some("J"),
         "E_act: time integral of P_act"
     ),
     state!(
         "state.water[1]",
-        342,
-        42,
+        364,
+        64,
         Some("m"),
         "Time integral of the current: water displacement, component 1"
     ),
     state!(
         "state.water[2]",
-        343,
-        43,
+        365,
+        65,
         Some("m"),
         "Time integral of the current: water displacement, component 2"
     ),
     state!(
         "state.water[3]",
-        344,
-        44,
+        366,
+        66,
         Some("m"),
         "Time integral of the current: water displacement, component 3"
     ),
@@ -961,111 +1123,243 @@ static TABLE: &[Variable] = &[
         "Time derivative of state.filter.current_z"
     ),
     derivative!(
-        "der(state.filter_rate.amplitude)",
+        "der(state.filter.envelope_c0)",
         427,
         27,
+        "Time derivative of state.filter.envelope_c0"
+    ),
+    derivative!(
+        "der(state.filter.envelope_c1)",
+        428,
+        28,
+        "Time derivative of state.filter.envelope_c1"
+    ),
+    derivative!(
+        "der(state.filter.envelope_c2)",
+        429,
+        29,
+        "Time derivative of state.filter.envelope_c2"
+    ),
+    derivative!(
+        "der(state.filter.curvature[1])",
+        430,
+        30,
+        "Time derivative of state.filter.curvature[1]"
+    ),
+    derivative!(
+        "der(state.filter.curvature[2])",
+        431,
+        31,
+        "Time derivative of state.filter.curvature[2]"
+    ),
+    derivative!(
+        "der(state.filter.curvature[3])",
+        432,
+        32,
+        "Time derivative of state.filter.curvature[3]"
+    ),
+    derivative!(
+        "der(state.filter.curvature[4])",
+        433,
+        33,
+        "Time derivative of state.filter.curvature[4]"
+    ),
+    derivative!(
+        "der(state.filter.curvature[5])",
+        434,
+        34,
+        "Time derivative of state.filter.curvature[5]"
+    ),
+    derivative!(
+        "der(state.filter.curvature[6])",
+        435,
+        35,
+        "Time derivative of state.filter.curvature[6]"
+    ),
+    derivative!(
+        "der(state.filter.curvature[7])",
+        436,
+        36,
+        "Time derivative of state.filter.curvature[7]"
+    ),
+    derivative!(
+        "der(state.filter.curvature[8])",
+        437,
+        37,
+        "Time derivative of state.filter.curvature[8]"
+    ),
+    derivative!(
+        "der(state.filter_rate.amplitude)",
+        438,
+        38,
         "Time derivative of state.filter_rate.amplitude"
     ),
     derivative!(
         "der(state.filter_rate.curvature_amplitude)",
-        428,
-        28,
+        439,
+        39,
         "Time derivative of state.filter_rate.curvature_amplitude"
     ),
     derivative!(
         "der(state.filter_rate.alpha)",
-        429,
-        29,
+        440,
+        40,
         "Time derivative of state.filter_rate.alpha"
     ),
     derivative!(
         "der(state.filter_rate.wavelength)",
-        430,
-        30,
+        441,
+        41,
         "Time derivative of state.filter_rate.wavelength"
     ),
     derivative!(
         "der(state.filter_rate.frequency)",
-        431,
-        31,
+        442,
+        42,
         "Time derivative of state.filter_rate.frequency"
     ),
     derivative!(
         "der(state.filter_rate.turn_curvature)",
-        432,
-        32,
+        443,
+        43,
         "Time derivative of state.filter_rate.turn_curvature"
     ),
     derivative!(
         "der(state.filter_rate.pitch_amplitude)",
-        433,
-        33,
+        444,
+        44,
         "Time derivative of state.filter_rate.pitch_amplitude"
     ),
     derivative!(
         "der(state.filter_rate.pitch_curvature_amplitude)",
-        434,
-        34,
+        445,
+        45,
         "Time derivative of state.filter_rate.pitch_curvature_amplitude"
     ),
     derivative!(
         "der(state.filter_rate.pitch_phase)",
-        435,
-        35,
+        446,
+        46,
         "Time derivative of state.filter_rate.pitch_phase"
     ),
     derivative!(
         "der(state.filter_rate.dive_curvature)",
-        436,
-        36,
+        447,
+        47,
         "Time derivative of state.filter_rate.dive_curvature"
     ),
     derivative!(
         "der(state.filter_rate.current_x)",
-        437,
-        37,
+        448,
+        48,
         "Time derivative of state.filter_rate.current_x"
     ),
     derivative!(
         "der(state.filter_rate.current_y)",
-        438,
-        38,
+        449,
+        49,
         "Time derivative of state.filter_rate.current_y"
     ),
     derivative!(
         "der(state.filter_rate.current_z)",
-        439,
-        39,
+        450,
+        50,
         "Time derivative of state.filter_rate.current_z"
     ),
     derivative!(
+        "der(state.filter_rate.envelope_c0)",
+        451,
+        51,
+        "Time derivative of state.filter_rate.envelope_c0"
+    ),
+    derivative!(
+        "der(state.filter_rate.envelope_c1)",
+        452,
+        52,
+        "Time derivative of state.filter_rate.envelope_c1"
+    ),
+    derivative!(
+        "der(state.filter_rate.envelope_c2)",
+        453,
+        53,
+        "Time derivative of state.filter_rate.envelope_c2"
+    ),
+    derivative!(
+        "der(state.filter_rate.curvature[1])",
+        454,
+        54,
+        "Time derivative of state.filter_rate.curvature[1]"
+    ),
+    derivative!(
+        "der(state.filter_rate.curvature[2])",
+        455,
+        55,
+        "Time derivative of state.filter_rate.curvature[2]"
+    ),
+    derivative!(
+        "der(state.filter_rate.curvature[3])",
+        456,
+        56,
+        "Time derivative of state.filter_rate.curvature[3]"
+    ),
+    derivative!(
+        "der(state.filter_rate.curvature[4])",
+        457,
+        57,
+        "Time derivative of state.filter_rate.curvature[4]"
+    ),
+    derivative!(
+        "der(state.filter_rate.curvature[5])",
+        458,
+        58,
+        "Time derivative of state.filter_rate.curvature[5]"
+    ),
+    derivative!(
+        "der(state.filter_rate.curvature[6])",
+        459,
+        59,
+        "Time derivative of state.filter_rate.curvature[6]"
+    ),
+    derivative!(
+        "der(state.filter_rate.curvature[7])",
+        460,
+        60,
+        "Time derivative of state.filter_rate.curvature[7]"
+    ),
+    derivative!(
+        "der(state.filter_rate.curvature[8])",
+        461,
+        61,
+        "Time derivative of state.filter_rate.curvature[8]"
+    ),
+    derivative!(
         "der(state.energy.fluid)",
-        440,
-        40,
+        462,
+        62,
         "Time derivative of state.energy.fluid"
     ),
     derivative!(
         "der(state.energy.actuation)",
-        441,
-        41,
+        463,
+        63,
         "Time derivative of state.energy.actuation"
     ),
     derivative!(
         "der(state.water[1])",
-        442,
-        42,
+        464,
+        64,
         "Time derivative of state.water[1]"
     ),
     derivative!(
         "der(state.water[2])",
-        443,
-        43,
+        465,
+        65,
         "Time derivative of state.water[2]"
     ),
     derivative!(
         "der(state.water[3])",
-        444,
-        44,
+        466,
+        66,
         "Time derivative of state.water[3]"
     ),
 ];

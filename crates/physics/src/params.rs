@@ -111,14 +111,22 @@ pub enum GaitLaw {
     LateralDeflection,
     /// Law 2: kappa = K0 e^{alpha(X/L-1)} sin(kX - phi).
     CurvatureWave,
+    /// Law 3: kappa = d2y/dX2 of y = A E(X/L) sin(kX - phi), with the polynomial envelope
+    /// E(s) = (e0 + e1 s + e2 s^2) / (e0 + e1 + e2).
+    PolynomialEnvelope,
+    /// Law 4: kappa is the not-a-knot cubic spline through the curvatures at eight
+    /// control points X = (i - 1) L / 7.
+    ControlPoints,
 }
 
 impl GaitLaw {
-    /// The FMU's integer code: 1 or 2.
+    /// The FMU's integer code: 1 to 4.
     pub fn code(self) -> i32 {
         match self {
             GaitLaw::LateralDeflection => 1,
             GaitLaw::CurvatureWave => 2,
+            GaitLaw::PolynomialEnvelope => 3,
+            GaitLaw::ControlPoints => 4,
         }
     }
 
@@ -126,10 +134,13 @@ impl GaitLaw {
         match code {
             1 => Ok(GaitLaw::LateralDeflection),
             2 => Ok(GaitLaw::CurvatureWave),
+            3 => Ok(GaitLaw::PolynomialEnvelope),
+            4 => Ok(GaitLaw::ControlPoints),
             _ => Err(ModelError::InvalidParameter {
                 name: "gait.law",
                 value: code as f64,
-                reason: "must be 1 (lateral deflection) or 2 (curvature wave)",
+                reason: "must be 1 (lateral deflection), 2 (curvature wave), \
+                         3 (polynomial envelope) or 4 (curvature at control points)",
             }),
         }
     }
@@ -359,7 +370,40 @@ pub struct GaitInputs {
     pub current_x: f64,
     pub current_y: f64,
     pub current_z: f64,
+    /// e0, e1, e2: law 3's envelope E(s) = (e0 + e1 s + e2 s^2) / (e0 + e1 + e2), s = X/L;
+    /// dimensionless. Their sum must stay positive (see [`MIN_ENVELOPE_NORMALISATION`]).
+    pub envelope_c0: f64,
+    pub envelope_c1: f64,
+    pub envelope_c2: f64,
+    /// Law 4's curvatures at the control points X = (i - 1) L / 7, i = 1..8, 1/m.
+    pub curvature: [f64; CONTROL_POINTS],
 }
+
+/// Law 4's number of curvature control points, nose and tail tip included.
+pub const CONTROL_POINTS: usize = 8;
+
+/// The FMU names of law 4's control-point curvatures, in order.
+pub const CURVATURE_NAMES: [&str; CONTROL_POINTS] = [
+    "gait.curvature[1]",
+    "gait.curvature[2]",
+    "gait.curvature[3]",
+    "gait.curvature[4]",
+    "gait.curvature[5]",
+    "gait.curvature[6]",
+    "gait.curvature[7]",
+    "gait.curvature[8]",
+];
+
+/// Law 3's normalisation e0 + e1 + e2 = p(1) must be at least this fraction of
+/// |e0| + |e1| + |e2|, which bounds |E(s)| <= 1000 along the body (|p(s)| <= sum |e_i|
+/// on [0, 1]). Zero would make the law singular, and a sum that changed sign would
+/// pass through zero while filtered. The bound survives the filters: each filtered
+/// e_i is the same positively weighted average of its past inputs (the critically
+/// damped impulse response w^2 t e^{-wt} is positive, all filters share tau), so the
+/// filtered sum is that average of past sums, at least the fraction times the average
+/// of sum |e_i|, itself at least sum |filtered e_i|. Negating all three gives the same
+/// envelope, so requiring a positive sum loses nothing.
+pub const MIN_ENVELOPE_NORMALISATION: f64 = 1e-3;
 
 impl Default for GaitInputs {
     /// The paper's initial gait (table 1): A = 0.08 m, alpha = 3, lambda = 1 m, T = 0.75 s.
@@ -378,6 +422,10 @@ impl Default for GaitInputs {
             current_x: 0.0,
             current_y: 0.0,
             current_z: 0.0,
+            envelope_c0: 1.0,
+            envelope_c1: 0.0,
+            envelope_c2: 0.0,
+            curvature: [0.0; CONTROL_POINTS],
         }
     }
 }
@@ -405,8 +453,10 @@ impl GaitInputs {
     }
 
     /// The values as an array in filter order: A, K0, alpha, lambda, f, K_turn,
-    /// B, K0_p, phi_p, K_dive, U_c (x, y, z); `gait::N_FILTERS` long.
-    pub fn to_array(&self) -> [f64; 13] {
+    /// B, K0_p, phi_p, K_dive, U_c (x, y, z), e0, e1, e2, the eight control-point
+    /// curvatures; `gait::N_FILTERS` long.
+    pub fn to_array(&self) -> [f64; 24] {
+        let c = &self.curvature;
         [
             self.amplitude,
             self.curvature_amplitude,
@@ -421,6 +471,17 @@ impl GaitInputs {
             self.current_x,
             self.current_y,
             self.current_z,
+            self.envelope_c0,
+            self.envelope_c1,
+            self.envelope_c2,
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+            c[4],
+            c[5],
+            c[6],
+            c[7],
         ]
     }
 
@@ -447,8 +508,12 @@ impl GaitInputs {
             ("water.current_x", self.current_x),
             ("water.current_y", self.current_y),
             ("water.current_z", self.current_z),
+            ("gait.envelope_c0", self.envelope_c0),
+            ("gait.envelope_c1", self.envelope_c1),
+            ("gait.envelope_c2", self.envelope_c2),
         ];
-        for (name, value) in named {
+        let curvatures = CURVATURE_NAMES.into_iter().zip(self.curvature);
+        for (name, value) in named.into_iter().chain(curvatures) {
             if !value.is_finite() {
                 return Err(ModelError::InvalidInput {
                     name,
@@ -464,7 +529,19 @@ impl GaitInputs {
                 reason: "must be > 0",
             });
         }
-        Ok(())
+        self.validate_envelope()
+    }
+
+    /// Law 3's normalisation: see [`MIN_ENVELOPE_NORMALISATION`]. Checked whatever the
+    /// law, so that a switch of law can never meet a singular envelope.
+    fn validate_envelope(&self) -> Result<(), ModelError> {
+        let (e0, e1, e2) = (self.envelope_c0, self.envelope_c1, self.envelope_c2);
+        let sum = e0 + e1 + e2;
+        if sum >= MIN_ENVELOPE_NORMALISATION * (e0.abs() + e1.abs() + e2.abs()) && sum > 0.0 {
+            Ok(())
+        } else {
+            Err(ModelError::InvalidEnvelope { e0, e1, e2 })
+        }
     }
 }
 

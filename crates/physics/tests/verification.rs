@@ -287,8 +287,15 @@ fn results_converge_in_the_integrator_tolerance() {
             rel(c.mean_speed, reference.mean_speed).max(rel(c.efficiency, reference.efficiency)),
         );
     }
-    assert!(errors[0] > errors[1] && errors[1] > errors[2], "{errors:?}");
-    assert!(errors[1] < 1e-4, "{errors:?}");
+    // Below 1e-6 the error is no longer monotone in the tolerance: it sits at the 1e-7
+    // to 1e-6 level with the sign changing (measured with the 67-state layout: 5.2e-7 at
+    // 1e-6, 3.0e-6 at 1e-7, 1.1e-6 at 1e-8, 2.9e-7 at 1e-9), so the test asks for the
+    // large drop from 1e-4 and for both tighter tolerances to stay within that level.
+    assert!(
+        errors[0] > 100.0 * errors[1] && errors[0] > 100.0 * errors[2],
+        "{errors:?}"
+    );
+    assert!(errors[1] < 1e-5 && errors[2] < 1e-5, "{errors:?}");
     let default = metrics(1e-6, 0.05);
     // The defaults (1e-6, max step 0.05 s) are within 1e-4 of the converged answer on a
     // still-accelerating swimmer (measured 2e-5).

@@ -3,6 +3,7 @@
 //! plus the water current's Galilean invariance and Froude-Krylov force, and exact
 //! directional derivatives through the right-hand side. Tolerances are justified inline.
 use eel_physics::dynamics::{Dynamics, state};
+use eel_physics::gait::N_FILTERS;
 use eel_physics::math::Real;
 use eel_physics::{GaitInputs, GaitLaw, Outputs, Params, Swimmer};
 use num_dual::Dual64;
@@ -554,14 +555,14 @@ fn dual_numbers_give_the_directional_derivative_of_the_right_hand_side() {
     let f = |eps: f64| {
         let mut d = Dynamics::<f64>::new(&p);
         let ys: [f64; state::LEN] = std::array::from_fn(|i| y[i] + eps * dir_y[i]);
-        let us: [f64; 13] = std::array::from_fn(|i| u[i] + eps * dir_u[i]);
+        let us: [f64; N_FILTERS] = std::array::from_fn(|i| u[i] + eps * dir_u[i]);
         let mut dy = [0.0; state::LEN];
         d.evaluate(&ys, &us, &mut dy);
         dy
     };
     let mut dual = Dynamics::<Dual64>::new(&p);
     let yd: [Dual64; state::LEN] = std::array::from_fn(|i| Dual64::new(y[i], dir_y[i]));
-    let ud: [Dual64; 13] = std::array::from_fn(|i| Dual64::new(u[i], dir_u[i]));
+    let ud: [Dual64; N_FILTERS] = std::array::from_fn(|i| Dual64::new(u[i], dir_u[i]));
     let mut dyd = [Dual64::cst(0.0); state::LEN];
     dual.evaluate(&yd, &ud, &mut dyd);
     let plain = f(0.0);
