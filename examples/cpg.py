@@ -38,7 +38,7 @@ STOP_TIME = 20.0  # s
 CPG = {
     "frequency": 1.0,
     "phase_lag": 2.0 * math.pi / 7.0,
-    "coupling": 4.0,
+    "coupling": 10.0,
     "gain": 20.0,
     "amplitude_head": 2.0,
     "amplitude_tail": 8.0,
@@ -127,31 +127,39 @@ def plot(rec: dict, path: Path, dpi: int = 110) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.6),
-                                   gridspec_kw={"width_ratios": [1.1, 1]})
+    fig, axes = plt.subplot_mosaic([["k", "path"], ["e", "path"]], figsize=(13, 5.2),
+                                   height_ratios=[2, 1], width_ratios=[1.2, 1],
+                                   layout="constrained")
+    ax1, ax3, ax2 = axes["k"], axes["e"], axes["path"]
     t, k = rec["time"], rec["curvature"]
     image = ax1.imshow(k.T, aspect="auto", origin="lower", cmap="coolwarm",
                        extent=(0.0, t[-1], 0.5, SEGMENTS + 0.5),
                        vmin=-np.abs(k).max(), vmax=np.abs(k).max(), interpolation="nearest")
-    ax1.set_xlabel("time (s)")
-    ax1.set_ylabel("control point (1 nose ... 8 tail tip)")
-    ax1.set_title("Curvatures the CPG sends to gait.curvature[1..8]")
-    fig.colorbar(image, ax=ax1, label="curvature (1/m)")
-    ax1b = ax1.twinx()
-    ax1b.semilogy(t, np.maximum(rec["phase_error"], 1e-6), color="k", lw=0.9)
-    ax1b.set_ylabel("oscillators' phase error (rad)")
+    ax1.set_ylabel("control point\n(1 nose, 8 tail tip)")
+    ax1.set_title("Curvatures the CPG sends to gait.curvature[1..8]", fontsize=10)
+    fig.colorbar(image, ax=ax1, label="curvature (1/m)", pad=0.01)
+    ax3.semilogy(t, np.maximum(rec["phase_error"], 1e-12), color="k", lw=0.9)
+    ax3.set_xlim(0.0, t[-1])
+    ax3.set_xlabel("time (s)")
+    ax3.set_ylabel("phase error (rad)")
+    ax3.grid(alpha=0.3)
+    ax3b = ax3.twinx()
+    ax3b.plot(t, rec["head.forward_speed"], color="tab:blue", lw=0.6, alpha=0.7)
+    ax3b.plot(t, rec["cycle.mean_speed"], color="tab:blue", lw=1.6)
+    ax3b.set_ylabel("speed (m/s)", color="tab:blue")
     ax2.plot(rec["head.x"], rec["head.y"], lw=1.0, color="tab:blue", label="nose")
     ax2.plot(rec["tail.x"], rec["tail.y"], lw=0.6, color="tab:orange", label="tail tip")
     ax2.plot(rec["head.x"][-1], rec["head.y"][-1], "s", color="tab:red", ms=4)
     ax2.set_aspect("equal", adjustable="datalim")
     ax2.set_xlabel("x (m)")
     ax2.set_ylabel("y (m)")
-    ax2.set_title(f"Path, {t[-1]:g} s: mean speed {mean_speed(rec):.3f} m/s over the last 3 s")
+    ax2.set_title(f"Path over {t[-1]:g} s; mean speed over the last 3 s "
+                  f"{mean_speed(rec):.3f} m/s", fontsize=10)
     ax2.grid(alpha=0.3)
     ax2.legend(loc="best", fontsize=8)
     fig.suptitle("libcosim: EelSwimmer.fmu (gait law 4) driven by a chain of eight coupled "
-                 "phase oscillators (pythonfmu)", fontsize=10)
-    fig.tight_layout()
+                 "phase oscillators (pythonfmu)\nlower left: the oscillators' phase error "
+                 "(black), the nose's forward speed and cycle.mean_speed (blue)", fontsize=10)
     fig.savefig(path, dpi=dpi, metadata={"Software": None})
     plt.close(fig)
 
@@ -179,4 +187,10 @@ def main(argv=None) -> dict:
 
 
 if __name__ == "__main__":
+    # pythonfmu 0.7.0's export library frees its state twice at process exit; the
+    # workaround of the tests releases it at interpreter exit instead.
+    sys.path.insert(0, str(HERE.parent / "tests" / "python"))
+    import pythonfmu_exit
+
+    pythonfmu_exit.install()
     main()

@@ -96,7 +96,7 @@ class CentralPatternGenerator(Fmi2Slave):
         super().__init__(**kwargs)
         self.frequency = 1.0
         self.phase_lag = 2.0 * math.pi / 7.0
-        self.coupling = 4.0
+        self.coupling = 10.0
         self.gain = 20.0
         self.amplitude_head = 2.0
         self.amplitude_tail = 8.0

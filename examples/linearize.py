@@ -6,7 +6,7 @@ automatic differentiation inside the FMU) on the Model Exchange interface.
    scipy's DOP853 until the start-up has died out, then to a phase crossing
    (phi = 2 pi k), the start of the reference cycle.
 2. A(t), B(t), C(t), D(t) at samples of that cycle, as python-control state-space
-   models: the states are the FMU's 45 continuous states, the inputs its 13 gait
+   models: the states are the FMU's 67 continuous states, the inputs its 24 gait
    inputs, the outputs head.vx, head.vy, power.fluid (from the FMU) and the heading
    (whose map from the quaternion is differentiated here, analytically).
 3. The monodromy matrix Phi(T): the variational equation dPhi/dt = A(t) Phi over one
@@ -46,7 +46,7 @@ HEADING_CONTROL_K = -0.87  # rad/s per 1/m: examples/heading_control.py's identi
 OUTPUTS = ["head.vx", "head.vy", "power.fluid"]
 # The state layout (crates/physics/src/dynamics.rs, module state).
 POSITION, QUATERNION, VELOCITY, OMEGA, PHASE, FILTER = 0, 3, 7, 10, 13, 14
-N_FILTERS = 13
+N_FILTERS = 24
 RATE = FILTER + N_FILTERS
 ENERGY, WATER = RATE + N_FILTERS, RATE + N_FILTERS + 2
 

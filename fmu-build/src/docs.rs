@@ -68,6 +68,36 @@ variables at their start values gets the planar swimmer, with the same numbers.<
 <p>The default body (the <code>body.*</code> parameters' start values): a
 half-ellipsoid head, then a linear taper to the tail, with elliptic sections.</p>
 
+<h2>Gait laws</h2>
+<p>The integer parameter <code>gait.law</code> chooses how the imposed curvature varies
+along the body (X from the nose, L = <code>body.length</code>, phi the wave phase,
+advancing at 2 pi <code>gait.frequency</code>):</p>
+<ul>
+<li><b>1, lateral deflection</b> (Tytell; the paper's optimisation): the curvature is
+d&sup2;y/dX&sup2; of y = A e^(alpha (X/L - 1)) sin(2 pi X / lambda - phi), A =
+<code>gait.amplitude</code>.</li>
+<li><b>2, curvature wave</b>: K0 e^(alpha (X/L - 1)) sin(2 pi X / lambda - phi), K0 =
+<code>gait.curvature_amplitude</code>.</li>
+<li><b>3, polynomial envelope</b>: d&sup2;y/dX&sup2; of y = A E(X/L) sin(2 pi X / lambda -
+phi), E(s) = (e0 + e1 s + e2 s&sup2;) / (e0 + e1 + e2), the coefficients
+<code>gait.envelope_c0</code>, <code>_c1</code>, <code>_c2</code> (defaults 1, 0, 0;
+Carling et al. 1998's linear envelope is 0.03125, 1, 0). Their sum must be positive
+and at least 1e-3 (|e0| + |e1| + |e2|): anything else is refused with
+<code>fmi2Error</code> naming the three values (set them in one call while running).</li>
+<li><b>4, curvature at control points</b>: the curvature at X = 0, L/7, ..., L is
+<code>gait.curvature[1]</code> .. <code>gait.curvature[8]</code> (FMI 3: the array
+<code>gait.curvature</code>), interpolated along the body by a not-a-knot cubic spline
+(which reproduces any cubic profile exactly); for a central pattern generator or a
+joint-level controller. The vertical plane has the dive curvature only;
+<code>gait.frequency</code> then only paces the <code>cycle.*</code> outputs.</li>
+</ul>
+<p>Every law adds <code>gait.turn_curvature</code> (uniform, horizontal plane) and
+<code>gait.dive_curvature</code> (uniform, vertical plane); laws 1 to 3 have the same
+wave in the vertical plane with <code>gait.pitch_amplitude</code> (1 and 3) or
+<code>gait.pitch_curvature_amplitude</code> (2), delayed by
+<code>gait.pitch_phase</code>. Every gait input is filtered; amplitudes, turn and dive
+curvatures and the control-point curvatures start at 0, so the body starts straight.</p>
+
 <h2>In three dimensions</h2>
 <ul>
 <li>World frame with <code>z</code> up; gravity is -g e3 (<code>fluid.gravity</code>).
@@ -103,8 +133,9 @@ Default experiment: start {start} s, stop {stop} s, communication step {step} s.
 <li>Parameters (causality <code>parameter</code>) are set after instantiation and
 during initialisation; the <code>tunable</code> ones may also change at communication
 points.</li>
-<li>Inputs (the gait: amplitudes, curvature amplitudes, envelope growth, wavelength,
-frequency, pitch phase, turning and diving curvatures; the water current) are set at any communication point (and before
+<li>Inputs (the gait: amplitudes, curvature amplitudes, envelope growth and polynomial
+envelope, wavelength, frequency, pitch phase, turning and diving curvatures, control-point
+curvatures; the water current) are set at any communication point (and before
 initialisation) and held over the next step; the body follows them through a
 critically damped second-order filter of time constant <code>gait.time_constant</code>,
 so the shape never jumps, but accelerations, powers and bending moments respond at

@@ -37,7 +37,7 @@ def test_the_model_description_declares_model_exchange_as_fmpy_reads_it(fmu_path
     md = read_model_description(fmu_path)
     assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier
     assert md.modelExchange.providesDirectionalDerivative
-    assert md.numberOfContinuousStates == 45
+    assert md.numberOfContinuousStates == 67
     assert md.numberOfEventIndicators == 1
     for unknown in md.derivatives:
         assert unknown.variable.derivative is not None
