@@ -154,7 +154,11 @@ fn the_model_exchange_calling_sequence_is_enforced_and_illegal_calls_leave_the_i
     // A wrong count: an error naming it, nothing changed.
     let x = inst.x();
     assert_eq!(inst.set_x(&x[..STATES - 1]), ERROR);
-    assert!(inst.log.contains("nx = 44"), "{}", inst.log.dump());
+    assert!(
+        inst.log.contains(&format!("nx = {}", STATES - 1)),
+        "{}",
+        inst.log.dump()
+    );
     let mut bad = x.clone();
     bad[5] = f64::NAN;
     assert_eq!(inst.set_x(&bad), ERROR);

@@ -186,7 +186,7 @@ fn inputs_and_parameters_may_be_set_before_initialisation() {
     assert_eq!(inst.get_boolean(&[vr("hydro.tail_force")]), (OK, vec![0]));
     // Out of the declared ranges: refused, unchanged.
     assert_eq!(inst.set_integer(&[vr("solver.cells")], &[3]), ERROR);
-    assert_eq!(inst.set_integer(&[vr("gait.law")], &[3]), ERROR);
+    assert_eq!(inst.set_integer(&[vr("gait.law")], &[5]), ERROR);
     assert_eq!(
         inst.get_integer(&[vr("solver.cells"), vr("gait.law")]),
         (OK, vec![50, 2])

@@ -591,3 +591,28 @@ fn debug_logging_switches_declared_categories_and_refuses_others() {
     assert_eq!(f.get64(&[0], 1).0, OK);
     assert_eq!(f.last_message(), "logCalls: fmi3GetFloat64");
 }
+
+#[test]
+fn the_control_point_curvatures_are_one_input_array() {
+    let f = Fmu::stepping();
+    let values = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0];
+    assert_eq!(f.set64(&[503], &values), OK);
+    let scalars: Vec<u32> = (1..=8)
+        .map(|i| vr(&format!("gait.curvature[{i}]")))
+        .collect();
+    assert_eq!(f.get64(&scalars, 8), (OK, values.to_vec()));
+    assert_eq!(f.get64(&[503], 8), (OK, values.to_vec()));
+    // Seven values for eight elements: refused, nothing changed.
+    assert_eq!(f.set64(&[503], &values[..7]), ERROR);
+    assert_eq!(f.get64(&[503], 8).1, values.to_vec());
+    // An element out of range: refused by name.
+    let mut far = values;
+    far[5] = -60.0;
+    assert_eq!(f.set64(&[503], &far), ERROR);
+    assert!(
+        f.last_message().contains("gait.curvature[6]"),
+        "{}",
+        f.last_message()
+    );
+    assert_eq!(f.get64(&[503], 8).1, values.to_vec());
+}

@@ -20,8 +20,9 @@ use super::math::{Mat3, Quat, Vec3};
 use super::outputs::{BENDING_STATIONS, Outputs};
 use super::params::{GaitInputs, Params, Tunables};
 
-/// Version of the [`Snapshot`] layout (2: the 3-D model).
-pub const SNAPSHOT_VERSION: u32 = 2;
+/// Version of the [`Snapshot`] layout (2: the 3-D model; 3: gait laws 3 and 4, 24
+/// filters and 67 states).
+pub const SNAPSHOT_VERSION: u32 = 3;
 
 /// The dynamics with the gait inputs held over an integration interval.
 struct HeldInputs<'a> {
