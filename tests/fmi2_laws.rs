@@ -21,6 +21,7 @@ fn with_law(law: i32) -> Instance {
 #[test]
 fn the_law_codes_are_one_to_four_and_others_are_refused_by_name() {
     let inst = Instance::new();
+    assert_eq!(inst.enter_init(), OK);
     let law = vr("gait.law");
     for code in [1, 2, 3, 4] {
         assert_eq!(inst.set_integer(&[law], &[code]), OK, "{code}");
