@@ -12,9 +12,9 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use eel_design::calibrate::{CalibrationSettings, Coefficient, Observations, SwimPoint, calibrate};
-use eel_design::{Design, EvaluationSettings, Status, evaluate};
 use eelswimmer::Params;
 use eelswimmer::model::params::{BodyParams, HydroParams};
+use eelswimmer::model::{GaitInputs, GaitLaw, StabilityCriterion, Swimmer};
 use plotters::prelude::*;
 
 const OUT: &str = "docs/validation";
@@ -37,32 +37,64 @@ struct Gait {
     alpha: f64,
     wavelength: f64,
     frequency: f64,
+    /// Law 3's polynomial envelope (e0, e1, e2) instead of law 1's exponential one.
+    envelope: Option<[f64; 3]>,
 }
 
 impl Gait {
-    fn design(self) -> Design {
-        Design {
+    /// Law 1: y = A e^{alpha (X/L - 1)} sin 2 pi (X/lambda - f t).
+    const fn law_one(amplitude: f64, alpha: f64, wavelength: f64, frequency: f64) -> Self {
+        Gait {
+            amplitude,
+            alpha,
+            wavelength,
+            frequency,
+            envelope: None,
+        }
+    }
+
+    fn law(self) -> GaitLaw {
+        match self.envelope {
+            Some(_) => GaitLaw::PolynomialEnvelope,
+            None => GaitLaw::LateralDeflection,
+        }
+    }
+
+    fn inputs(self) -> GaitInputs {
+        let [e0, e1, e2] = self.envelope.unwrap_or([1.0, 0.0, 0.0]);
+        GaitInputs {
             amplitude: self.amplitude,
             alpha: self.alpha,
             wavelength: self.wavelength,
-            period: 1.0 / self.frequency,
+            frequency: self.frequency,
+            envelope_c0: e0,
+            envelope_c1: e1,
+            envelope_c2: e2,
+            ..GaitInputs::at_rest()
         }
     }
 }
 
-fn settings(params: &Params) -> EvaluationSettings {
-    EvaluationSettings {
-        params: params.clone(),
-        tolerance: 1e-5,
-        max_cycles: 400,
-        ..EvaluationSettings::default()
-    }
-}
+/// Forward speed of the straight body at t = 0 (m/s), as `eel optimize` starts.
+const WARM_START_SPEED: f64 = 0.6;
 
+/// Swims `gait` from a straight body at 0.6 m/s until the cycle mean speed
+/// changes by less than 1e-5 from one cycle to the next; the last cycle's metrics.
 fn swim(params: &Params, gait: Gait) -> Swim {
-    let e = evaluate(gait.design(), &settings(params));
-    assert_eq!(e.status, Status::Converged, "{gait:?}: {:?}", e.message);
-    let m = e.metrics.expect("converged");
+    let mut p = params.clone();
+    p.gait.law = gait.law();
+    p.initial.speed = WARM_START_SPEED;
+    let mut swimmer = Swimmer::new(p, gait.inputs()).unwrap_or_else(|e| panic!("{gait:?}: {e}"));
+    let criterion = StabilityCriterion {
+        tolerance: 1e-5,
+        min_cycles: 3,
+        max_cycles: 400,
+    };
+    let s = swimmer
+        .swim_until_stable(&criterion)
+        .unwrap_or_else(|e| panic!("{gait:?}: {e}"));
+    assert!(s.stable, "{gait:?}: not stabilised in {} cycles", s.cycles);
+    let m = &s.last;
     Swim {
         speed: m.mean_speed,
         strouhal: m.strouhal,
@@ -189,23 +221,13 @@ fn paper_gaits() -> [(&'static str, Gait, f64, f64); 2] {
     [
         (
             "initial",
-            Gait {
-                amplitude: 0.08,
-                alpha: 3.0,
-                wavelength: 1.0,
-                frequency: 1.0 / 0.75,
-            },
+            Gait::law_one(0.08, 3.0, 1.0, 1.0 / 0.75),
             0.62,
             0.68,
         ),
         (
             "optimised",
-            Gait {
-                amplitude: 0.06,
-                alpha: 3.4,
-                wavelength: 0.52,
-                frequency: 1.0 / 0.65,
-            },
+            Gait::law_one(0.06, 3.4, 0.52, 1.0 / 0.65),
             0.47,
             0.77,
         ),
@@ -282,21 +304,22 @@ fn paper_rows(default: &HydroParams, calibrated: &HydroParams) -> Vec<Row> {
 /// approximated by law 1's exponential envelope; U / V at Carling's (and Kern &
 /// Koumoutsakos') Re_LT = L^2 / (T nu) = 7.1e3 and in water at L = 1 m, T = 1 s.
 fn carling_rows(default: &HydroParams, calibrated: &HydroParams, log: &mut String) -> Vec<Row> {
+    // Carling's envelope 0.125 L (s + 0.03125) / 1.03125 is law 3's
+    // A E(s) with A = 0.125 L and (e0, e1, e2) = (0.03125, 1, 0), exactly.
+    let gait = Gait {
+        envelope: Some([0.03125, 1.0, 0.0]),
+        ..Gait::law_one(0.125, 0.0, 1.0, 1.0)
+    };
     let (a, alpha, rms) = fit_exponential_envelope(|x| 0.125 * (x + 0.03125) / 1.03125);
     writeln!(
         log,
-        "Carling envelope as law 1: A = {a:.4} L, alpha = {alpha:.3}, rms error {:.1} % \
+        "Carling envelope swum exactly, as law 3 (A = 0.125 L, e = 0.03125, 1, 0); the closest \
+         law-1 envelope would be A = {a:.4} L, alpha = {alpha:.3}, rms error {:.1} % \
          (head amplitude {:.3} L instead of 0.0038 L)",
         100.0 * rms,
         a * (-alpha).exp()
     )
     .unwrap();
-    let gait = Gait {
-        amplitude: a,
-        alpha,
-        wavelength: 1.0,
-        frequency: 1.0,
-    };
     let mut rows = Vec::new();
     for (label, nu) in [
         ("Re_LT = 7.1e3 (nu = 1.4e-4)", 1.4e-4),
@@ -307,7 +330,7 @@ fn carling_rows(default: &HydroParams, calibrated: &HydroParams, log: &mut Strin
         // V = f lambda = 1 m/s, so U / V = v_bar.
         rows.push(Row {
             source: "Carling, Williams & Bowtell 1998 (2-D Navier-Stokes)",
-            compared: format!("U/V, closest law-1 envelope, {label}"),
+            compared: format!("U/V, their envelope (law 3), {label}"),
             published: "0.77 (Q)".into(),
             ours: format!("{:.3} ({})", d.speed, pct(d.speed, 0.77)),
             calibrated: format!("{:.3} ({})", c.speed, pct(c.speed, 0.77)),
@@ -348,12 +371,7 @@ fn within(v: f64, lo: f64, hi: f64) -> String {
 /// swims 1.4 L/s, then the Strouhal number over 0.6 to 1.9 L/s.
 fn tytell_rows(default: &HydroParams, calibrated: &HydroParams) -> Vec<Row> {
     const L: f64 = 0.2;
-    let gait = Gait {
-        amplitude: 0.08 * L,
-        alpha: 1.0,
-        wavelength: 0.64 * L,
-        frequency: 1.0,
-    };
+    let gait = Gait::law_one(0.08 * L, 1.0, 0.64 * L, 1.0);
     let mut rows = Vec::new();
     let mut csv = String::from("coefficients,frequency_hz,speed_L_per_s,strouhal,efficiency\n");
     let mut curves = Vec::new();
@@ -433,12 +451,7 @@ fn tytell_rows(default: &HydroParams, calibrated: &HydroParams) -> Vec<Row> {
 /// Lamprey-like kinematics (a_max = 0.1 L, alpha = 1, lambda = 0.642 L: R) at
 /// Re = U L / nu near 300, 4000 and high, reached by setting nu.
 fn borazjani_rows(default: &HydroParams, calibrated: &HydroParams) -> Vec<Row> {
-    let gait = Gait {
-        amplitude: 0.1,
-        alpha: 1.0,
-        wavelength: 0.642,
-        frequency: 1.0,
-    };
+    let gait = Gait::law_one(0.1, 1.0, 0.642, 1.0);
     let mut csv = String::from("coefficients,target_re,re,strouhal,efficiency,speed\n");
     let mut results = Vec::new();
     for (label, hydro) in [("default", default), ("calibrated", calibrated)] {
@@ -497,12 +510,7 @@ fn gazzola_rows(default: &HydroParams, calibrated: &HydroParams) -> Vec<Row> {
         let mut points = Vec::new();
         for &(a, f) in &beats {
             for &nu in &viscosities {
-                let gait = Gait {
-                    amplitude: a,
-                    alpha: 3.0,
-                    wavelength: 1.0,
-                    frequency: f,
-                };
+                let gait = Gait::law_one(a, 3.0, 1.0, f);
                 let s = swim(&params(hydro, 1.0, nu), gait);
                 let re = s.speed / nu;
                 let sw = std::f64::consts::TAU * f * 0.5 * s.tail_pp / nu;
@@ -756,12 +764,7 @@ mod tests {
         // inextensible body: for a small amplitude the tail moves about +-A.
         let mut p = params(&HydroParams::default(), 0.2, 1e-6);
         p.solver.cells = 20;
-        let gait = Gait {
-            amplitude: 0.016,
-            alpha: 1.0,
-            wavelength: 0.128,
-            frequency: 3.0,
-        };
+        let gait = Gait::law_one(0.016, 1.0, 0.128, 3.0);
         let s = swim(&p, gait);
         assert!(s.speed > 0.0, "{s:?}");
         let ratio = s.tail_pp / (2.0 * gait.amplitude);
