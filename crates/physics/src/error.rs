@@ -9,6 +9,10 @@ pub enum ModelError {
         value: f64,
         reason: &'static str,
     },
+    /// A tabulated body profile that breaks the table's rules (the message
+    /// names the table, the line where known, and the problem).
+    #[error("invalid parameter body.profile: {0}")]
+    InvalidProfile(String),
     #[error("invalid input {name} = {value}: {reason}")]
     InvalidInput {
         name: &'static str,

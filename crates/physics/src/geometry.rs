@@ -1,9 +1,29 @@
 //! Body geometry and sectional properties (spec section 2, spec-3d section 2),
 //! sampled once per swimmer at the cell midpoints of a uniform grid of N cells.
+//!
+//! The shape functions a(X), b(X) are the spec's parametric head and taper, or
+//! a tabulated profile ([`crate::profile`], issue 12 item 1) linearly
+//! interpolated between its rows. Every sectional property of the spec's table
+//! (mu, J, m_a2, m_a3, I_a, H2, H3, P) then follows from the table's a and b
+//! exactly as for the parametric body. Only the head needs a rule of its own,
+//! since a table has no l_h, a_h, b_h: following issue 12, the head of a
+//! tabulated body ends at X_h where the section area pi a b is largest, and its
+//! semi-axes are taken there, so that M_a1 = rho k (2 pi / 3) X_h a(X_h) b(X_h)
+//! and S = pi a(X_h) b(X_h) (spec section 2 with l_h = X_h, a_h = a(X_h),
+//! b_h = b(X_h)). For the parametric body the largest section is the end of
+//! the head (the taper only narrows), so the rule gives back the spec's values;
+//! for a body whose largest section lies far back (the anguilliform profile's
+//! at about 0.3 L) the "head" is longer than the anatomical one, and M_a1 grows
+//! with it: the rule treats everything ahead of the thickest section as the
+//! blunt fore-body whose axial added mass and frontal area resist the swim.
 use super::params::{BodyParams, FluidParams, HydroParams};
 
 /// Half-width a(X) and half-height b(X) of the elliptic section at abscissa X (m).
 pub fn half_axes(body: &BodyParams, x: f64) -> (f64, f64) {
+    if let Some(profile) = &body.profile {
+        let (a, b) = profile.half_axes_at(x / body.length);
+        return (a * body.length, b * body.length);
+    }
     let lh = body.head_length;
     if x < lh {
         let r = 1.0 - x / lh;
@@ -15,6 +35,24 @@ pub fn half_axes(body: &BodyParams, x: f64) -> (f64, f64) {
             body.head_half_width + (body.tail_half_width - body.head_half_width) * u,
             body.head_half_height + (body.tail_half_height - body.head_half_height) * u,
         )
+    }
+}
+
+/// The head of the body for M_a1 and S (spec section 2): (l_h, a_h, b_h), m.
+/// A tabulated body's head ends where its section area is largest (see the
+/// module documentation).
+pub fn head(body: &BodyParams) -> (f64, f64, f64) {
+    match &body.profile {
+        Some(profile) => {
+            let h = profile.head();
+            let l = body.length;
+            (h.s * l, h.half_width * l, h.half_height * l)
+        }
+        None => (
+            body.head_length,
+            body.head_half_width,
+            body.head_half_height,
+        ),
     }
 }
 
@@ -95,6 +133,7 @@ impl Geometry {
         let perimeter = axes.iter().map(|&(a, b)| ellipse_perimeter(a, b)).collect();
         let (a_tail, b_tail) = half_axes(body, length);
         let nodes = (0..=cells).map(|i| i as f64 * h);
+        let (head_length, head_half_width, head_half_height) = head(body);
         Geometry {
             cells,
             length,
@@ -114,10 +153,10 @@ impl Geometry {
             ma1_head: fluid.density
                 * hydro.k_axial
                 * (2.0 * pi / 3.0)
-                * body.head_length
-                * body.head_half_width
-                * body.head_half_height,
-            nose_area: pi * body.head_half_width * body.head_half_height,
+                * head_length
+                * head_half_width
+                * head_half_height,
+            nose_area: pi * head_half_width * head_half_height,
             sqrt_node: nodes.clone().map(f64::sqrt).collect(),
             pow45_node: nodes.map(|x| libm::pow(x, 0.8)).collect(),
             x_mid,

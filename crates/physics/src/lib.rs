@@ -18,6 +18,7 @@ pub mod loads;
 pub mod math;
 pub mod outputs;
 pub mod params;
+pub mod profile;
 mod stable;
 pub mod swimmer;
 

@@ -5,8 +5,13 @@
 use serde::{Deserialize, Serialize};
 
 use super::ModelError;
+use super::profile::BodyProfile;
 
 /// Body dimensions and density (spec section 2). Lengths in m, density in kg/m^3.
+///
+/// With a [`BodyProfile`] the sections come from its table and the six
+/// parametric shape fields (`head_length` to `tail_half_height`) are ignored
+/// (issue 12 item 1); `length`, `density` and `ballast_offset` still apply.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct BodyParams {
@@ -27,6 +32,9 @@ pub struct BodyParams {
     /// delta: the sections' mass centres lie this far below the backbone, along -t3, m
     /// (the ballast, spec-3d section 2).
     pub ballast_offset: f64,
+    /// A tabulated body (issue 12 item 1); None: the parametric body of spec section 2.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub profile: Option<BodyProfile>,
 }
 
 impl Default for BodyParams {
@@ -40,7 +48,52 @@ impl Default for BodyParams {
             tail_half_height: 0.04,
             density: 1000.0,
             ballast_offset: 0.005,
+            profile: None,
         }
+    }
+}
+
+impl BodyParams {
+    /// The largest half-height of the body, m.
+    pub fn max_half_height(&self) -> f64 {
+        match &self.profile {
+            Some(p) => p.max_half_height() * self.length,
+            None => self.head_half_height.max(self.tail_half_height),
+        }
+    }
+
+    /// Checks the body's fields; the parametric shape only without a profile
+    /// (which replaces it), the table's rules with one.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        positive("body.length", self.length)?;
+        match &self.profile {
+            Some(p) => p
+                .check()
+                .map_err(|e| ModelError::InvalidProfile(e.to_string()))?,
+            None => self.validate_parametric_shape()?,
+        }
+        positive("body.density", self.density)?;
+        finite("body.ballast_offset", self.ballast_offset)?;
+        require(
+            "body.ballast_offset",
+            self.ballast_offset,
+            self.ballast_offset.abs() < self.max_half_height(),
+            "must be smaller than the body's half-height",
+        )
+    }
+
+    fn validate_parametric_shape(&self) -> Result<(), ModelError> {
+        positive("body.head_length", self.head_length)?;
+        require(
+            "body.head_length",
+            self.head_length,
+            self.head_length < self.length,
+            "must be shorter than body.length",
+        )?;
+        positive("body.head_half_width", self.head_half_width)?;
+        positive("body.head_half_height", self.head_half_height)?;
+        positive("body.tail_half_width", self.tail_half_width)?;
+        positive("body.tail_half_height", self.tail_half_height)
     }
 }
 
@@ -269,27 +322,7 @@ impl Params {
 
     /// Checks every field; the first offence is reported with its name and value.
     pub fn validate(&self) -> Result<(), ModelError> {
-        let b = &self.body;
-        positive("body.length", b.length)?;
-        positive("body.head_length", b.head_length)?;
-        require(
-            "body.head_length",
-            b.head_length,
-            b.head_length < b.length,
-            "must be shorter than body.length",
-        )?;
-        positive("body.head_half_width", b.head_half_width)?;
-        positive("body.head_half_height", b.head_half_height)?;
-        positive("body.tail_half_width", b.tail_half_width)?;
-        positive("body.tail_half_height", b.tail_half_height)?;
-        positive("body.density", b.density)?;
-        finite("body.ballast_offset", b.ballast_offset)?;
-        require(
-            "body.ballast_offset",
-            b.ballast_offset,
-            b.ballast_offset.abs() < b.head_half_height.max(b.tail_half_height),
-            "must be smaller than the body's half-height",
-        )?;
+        self.body.validate()?;
         positive("fluid.density", self.fluid.density)?;
         positive("fluid.kinematic_viscosity", self.fluid.kinematic_viscosity)?;
         non_negative("fluid.gravity", self.fluid.gravity)?;
