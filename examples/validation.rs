@@ -85,6 +85,7 @@ fn body_of_length(length: f64) -> BodyParams {
         tail_half_height: k * b.tail_half_height,
         density: b.density,
         ballast_offset: k * b.ballast_offset,
+        profile: None,
     }
 }
 

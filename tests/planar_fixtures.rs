@@ -148,6 +148,7 @@ fn set(inst: &Instance, name: &str, value: f64) {
         VarType::Real => inst.set_real(&vrs, &[value]),
         VarType::Integer => inst.set_integer(&vrs, &[value as i32]),
         VarType::Boolean => inst.set_boolean(&vrs, &[i32::from(value != 0.0)]),
+        VarType::String => panic!("{name} is a String: a number cannot be set"),
     };
     assert_eq!(status, OK, "set {name} = {value:?}: {}", inst.log.dump());
 }

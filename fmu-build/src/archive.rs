@@ -19,7 +19,8 @@ pub struct Contents<'a> {
     pub other_libraries: &'a [(String, &'a [u8])],
     pub documentation: &'a str,
     /// Further files (archive path, bytes; mode 0644), written after [`ENTRIES`] in
-    /// this order: the icon and the reference results (`crate::evidence`).
+    /// this order: the icon, the shipped body profiles (`crate::profiles`) and the
+    /// reference results (`crate::evidence`).
     pub extra: &'a [(String, Vec<u8>)],
 }
 

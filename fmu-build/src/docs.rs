@@ -180,7 +180,9 @@ fn row(index: usize, v: &ScalarVariable) -> String {
         causality_str(v.causality),
         variability_str(v.variability),
         escape(v.unit.as_deref().unwrap_or("")),
-        value(v.start),
+        v.start_text
+            .as_ref()
+            .map_or_else(|| value(v.start), |t| format!("\"{}\"", escape(t))),
         value(v.min),
         value(v.max),
         escape(v.description.as_str()),

@@ -33,12 +33,14 @@ pub fn fmu3_bytes(shared_library: &[u8]) -> Result<Vec<u8>, String> {
     let xml = model_description3_xml();
     let documentation = docs::index_html(&ModelDescription::of_fmu());
     let icon = icon::model_png();
-    let contents: [(&str, &[u8], u32); 4] = [
+    let profiles = crate::profiles::entries()?;
+    let mut contents: Vec<(&str, &[u8], u32)> = vec![
         (XML_ENTRY, xml.as_bytes(), 0o644),
         (SO_ENTRY, shared_library, 0o755),
         (DOC_ENTRY, documentation.as_bytes(), 0o644),
         (ICON_ENTRY, &icon, 0o644),
     ];
+    contents.extend(profiles.iter().map(|(n, b)| (n.as_str(), b.as_slice(), 0o644)));
     package(&contents).map_err(|e| format!("zip: {e}"))
 }
 

@@ -9,6 +9,7 @@
 //!   [`osp`], [`cross_check`]: the OSP model description and the cross-check folder
 //!   beside it (docs/evidence.md).
 //! - [`targets`]: the platforms' libraries (cross builds).
+//! - [`profiles`]: the shipped body profiles, under `resources/profiles/`.
 pub mod archive;
 pub mod cdylib;
 pub mod cross_check;
@@ -17,6 +18,7 @@ pub mod evidence;
 pub mod fmi3;
 pub mod icon;
 pub mod osp;
+pub mod profiles;
 pub mod runner;
 pub mod targets;
 
@@ -66,6 +68,7 @@ pub fn fmu_bytes_for(libraries: &[Library]) -> Result<Vec<u8>, String> {
         .map_err(|e| format!("zip: {e}"))
     };
     let mut extra = vec![(icon::ENTRY.to_owned(), icon::model_png())];
+    extra.extend(profiles::entries()?);
     extra.extend(evidence::entries(&package(&extra)?)?);
     package(&extra)
 }

@@ -136,6 +136,8 @@ pub struct ScalarVariable {
     pub initial: Option<Initial>,
     pub description: String,
     pub start: Option<f64>,
+    /// The start value of a String variable (`start` is then None).
+    pub start_text: Option<String>,
     pub min: Option<f64>,
     pub max: Option<f64>,
     pub unit: Option<String>,
@@ -157,6 +159,9 @@ impl ScalarVariable {
             description: v.description.to_owned(),
             start: rules::start_allowed(v.causality, initial)
                 .then(|| table::start_value(v))
+                .flatten(),
+            start_text: rules::start_allowed(v.causality, initial)
+                .then(|| table::start_text(v))
                 .flatten(),
             min: v.min,
             max: v.max,

@@ -145,6 +145,7 @@ impl Attrs {
 fn value_of(t: VarType, s: &str) -> Option<f64> {
     match t {
         VarType::Real => s.parse::<f64>().ok(),
+        VarType::String => None,
         VarType::Integer => s.parse::<i64>().ok().map(|i| i as f64),
         VarType::Boolean => match s {
             "true" | "1" => Some(1.0),
@@ -215,7 +216,7 @@ impl Partial {
                 })
             }
             "ScalarVariable" => self.variables.push(scalar_variable(&a)?),
-            "Real" | "Integer" | "Boolean" if parent == "ScalarVariable" => {
+            "Real" | "Integer" | "Boolean" | "String" if parent == "ScalarVariable" => {
                 let v = self
                     .variables
                     .last_mut()
@@ -332,6 +333,7 @@ fn scalar_variable(a: &Attrs) -> Result<ScalarVariable, ReadError> {
         initial,
         description: a.get("description").unwrap_or("").to_owned(),
         start: None,
+        start_text: None,
         min: None,
         max: None,
         unit: None,
@@ -343,8 +345,13 @@ fn type_attributes(v: &mut ScalarVariable, a: &Attrs) -> Result<(), ReadError> {
     v.var_type = match a.element.as_str() {
         "Integer" => VarType::Integer,
         "Boolean" => VarType::Boolean,
+        "String" => VarType::String,
         _ => VarType::Real,
     };
+    if v.var_type == VarType::String {
+        v.start_text = a.get("start").map(str::to_owned);
+        return Ok(());
+    }
     v.start = a.optional_value("start", v.var_type)?;
     v.min = a.optional_value("min", v.var_type)?;
     v.max = a.optional_value("max", v.var_type)?;

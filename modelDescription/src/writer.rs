@@ -159,11 +159,13 @@ pub(crate) fn type_element(t: VarType) -> &'static str {
         VarType::Real => "Real",
         VarType::Integer => "Integer",
         VarType::Boolean => "Boolean",
+        VarType::String => "String",
     }
 }
 
-/// The attributes of `<Real>`, `<Integer>` or `<Boolean>`, in schema order.
-/// `unit` exists only on Real in FMI 2.0; Boolean has neither unit nor bounds.
+/// The attributes of `<Real>`, `<Integer>`, `<Boolean>` or `<String>`, in
+/// schema order. `unit` exists only on Real in FMI 2.0; Boolean and String
+/// have neither unit nor bounds.
 fn type_attributes(v: &ScalarVariable) -> Vec<(&'static str, String)> {
     let value = |x: f64| value_text(v.var_type, x);
     let mut attrs = Vec::new();
@@ -173,17 +175,19 @@ fn type_attributes(v: &ScalarVariable) -> Vec<(&'static str, String)> {
         attrs.push(("unit", unit.clone()));
     }
     attrs.extend(v.derivative.map(|i| ("derivative", i.to_string())));
-    if v.var_type != VarType::Boolean {
+    if !matches!(v.var_type, VarType::Boolean | VarType::String) {
         attrs.extend(v.min.map(|x| ("min", value(x))));
         attrs.extend(v.max.map(|x| ("max", value(x))));
     }
     attrs.extend(v.start.map(|x| ("start", value(x))));
+    attrs.extend(v.start_text.clone().map(|t| ("start", t)));
     attrs
 }
 
-fn value_text(t: VarType, x: f64) -> String {
+/// A number as the XML writes it (a String variable has no number).
+pub(crate) fn value_text(t: VarType, x: f64) -> String {
     match t {
-        VarType::Real => real(x),
+        VarType::Real | VarType::String => real(x),
         VarType::Integer => format!("{}", x as i64),
         VarType::Boolean => (x != 0.0).to_string(),
     }

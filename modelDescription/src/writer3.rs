@@ -27,7 +27,7 @@ use eelswimmer::fmu::variables as table;
 
 use crate::rules::{causality_str, variability_str};
 use crate::writer::{
-    W, close, default_experiment, empty, log_categories, open, real, unit_definitions,
+    W, close, default_experiment, empty, log_categories, open, unit_definitions,
 };
 use crate::{Causality, ModelDescription, ScalarVariable, VarType, rules};
 
@@ -183,6 +183,7 @@ pub fn type_element3(t: VarType) -> &'static str {
         VarType::Real => "Float64",
         VarType::Integer => "Int32",
         VarType::Boolean => "Boolean",
+        VarType::String => "String",
     }
 }
 
@@ -204,6 +205,16 @@ fn model_variables(w: &mut W, vars: &[Variable3]) {
         let attrs = attributes(&v.variable);
         let element = type_element3(v.variable.var_type);
         match v.dimension {
+            // FMI 3.0 gives a String's start as child elements <Start value=".."/>.
+            None if v.variable.var_type == VarType::String => {
+                let start = BytesStart::new(element)
+                    .with_attributes(attrs.iter().map(|(k, v)| (*k, v.as_str())));
+                w.write_event(Event::Start(start)).expect(VEC_WRITE);
+                if let Some(text) = &v.variable.start_text {
+                    empty(w, "Start", &[("value", text.clone())]);
+                }
+                close(w, element);
+            }
             None => empty(w, element, &attrs),
             Some(n) => {
                 let start = BytesStart::new(element)
@@ -235,12 +246,8 @@ fn attributes(v: &ScalarVariable) -> Vec<(&'static str, String)> {
     if let Some(initial) = v.initial {
         attrs.push(("initial", initial.as_str().to_owned()));
     }
-    let value = |x: f64| match v.var_type {
-        VarType::Real => real(x),
-        VarType::Integer => format!("{}", x as i64),
-        VarType::Boolean => (x != 0.0).to_string(),
-    };
-    if v.var_type != VarType::Boolean {
+    let value = |x: f64| crate::writer::value_text(v.var_type, x);
+    if !matches!(v.var_type, VarType::Boolean | VarType::String) {
         attrs.extend(v.min.map(|x| ("min", value(x))));
         attrs.extend(v.max.map(|x| ("max", value(x))));
     }

@@ -3,9 +3,9 @@
 //! fmi2ExitInitializationMode from the parameters set.
 use serde::{Deserialize, Serialize};
 
-use super::exchange;
-use super::variables::{self, Access, Causality, VarType, Variability, Variable};
-use crate::fmi2::core::model::{EventUpdate, Refusal};
+use super::variables::{self, Access, Causality, Texts, VarType, Variability, Variable};
+use super::{exchange, profiles};
+use crate::fmi2::core::model::{EventUpdate, Refusal, Resources};
 use crate::fmi2::{CoSimulation, Model, Phase, StepFailure, ValueType};
 use crate::model::swimmer::{Tangent, sample_index};
 use crate::model::{GaitInputs, ModelError, Params, Snapshot, Swimmer};
@@ -13,6 +13,11 @@ use crate::model::{GaitInputs, ModelError, Params, Snapshot, Swimmer};
 /// The FMU's model: the values set so far and, once initialised, the swimmer.
 pub struct EelFmu {
     params: Params,
+    /// The String parameters (`body.profile`); the table it names is loaded
+    /// into `params` when the swimmer is built.
+    texts: Texts,
+    /// Where the FMU's resources are (the shipped profiles).
+    resources: Resources,
     inputs: GaitInputs,
     /// FMI time of swimmer time 0 (fmi2SetupExperiment's startTime).
     start_time: f64,
@@ -36,6 +41,8 @@ pub struct EelFmu {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EelSnapshot {
     params: Params,
+    #[serde(default)]
+    texts: Texts,
     inputs: GaitInputs,
     start_time: f64,
     /// Present once initialised.
@@ -49,6 +56,10 @@ fn var_type(value_type: ValueType) -> VarType {
         ValueType::Integer => VarType::Integer,
         ValueType::Boolean => VarType::Boolean,
     }
+}
+
+fn lookup_text(vr: u32) -> Result<&'static Variable, String> {
+    variables::find(VarType::String, vr).ok_or_else(|| format!("unknown String value reference {vr}"))
 }
 
 fn lookup(value_type: ValueType, vr: u32) -> Result<&'static Variable, String> {
@@ -97,7 +108,10 @@ fn check_table(params: &Params, inputs: &GaitInputs) -> Result<(), String> {
         let value = match v.access {
             Access::Parameter { get, .. } => get(params),
             Access::Input { get, .. } => get(inputs),
-            Access::Output { .. } | Access::State { .. } | Access::Derivative { .. } => continue,
+            Access::Output { .. }
+            | Access::Text { .. }
+            | Access::State { .. }
+            | Access::Derivative { .. } => continue,
         };
         check_value(v, value)?;
     }
@@ -116,6 +130,14 @@ fn is_integration_failure(e: &ModelError) -> bool {
 const PHASE: usize = crate::model::dynamics::state::PHASE;
 
 impl EelFmu {
+    /// The parameters with the table `body.profile` names loaded (spec section
+    /// 2 with issue 12's tabulated body); the message names what is wrong.
+    fn resolved_params(&self) -> Result<Params, String> {
+        let mut params = self.params.clone();
+        params.body.profile = profiles::resolve(&self.texts.body_profile, &self.resources)?;
+        Ok(params)
+    }
+
     fn initialised(&self) -> Result<&Swimmer, Refusal> {
         self.swimmer
             .as_ref()
@@ -133,7 +155,10 @@ impl EelFmu {
     /// The swimmer, building the pre-initialisation preview if needed.
     fn swimmer_for_outputs(&mut self) -> Result<&Swimmer, String> {
         if self.swimmer.is_none() {
-            let preview = Swimmer::new(self.params.clone(), self.inputs)
+            let params = self
+                .resolved_params()
+                .map_err(|e| format!("outputs cannot be computed: {e}"))?;
+            let preview = Swimmer::new(params, self.inputs)
                 .map_err(|e| format!("outputs cannot be computed: {e}"))?;
             self.swimmer = Some(preview);
         }
@@ -185,6 +210,8 @@ impl Model for EelFmu {
     fn new() -> Self {
         EelFmu {
             params: Params::default(),
+            texts: Texts::default(),
+            resources: Err("not told where the FMU's resources are".into()),
             inputs: GaitInputs::default(),
             start_time: 0.0,
             swimmer: None,
@@ -228,6 +255,7 @@ impl Model for EelFmu {
                 Access::Derivative { index } => {
                     self.swimmer.as_ref().expect("built").derivative()[index]
                 }
+                Access::Text { .. } => unreachable!("lookup finds String rows for get_string only"),
             };
         }
         Ok(())
@@ -254,6 +282,7 @@ impl Model for EelFmu {
                 Access::Output { .. } | Access::State { .. } | Access::Derivative { .. } => {
                     unreachable!("outputs and locals are not settable")
                 }
+                Access::Text { .. } => unreachable!("lookup finds String rows for set_strings only"),
             }
         }
         if self.initialized {
@@ -276,8 +305,46 @@ impl Model for EelFmu {
         Ok(())
     }
 
+    fn get_string(&self, value_reference: u32) -> Result<String, String> {
+        let v = lookup_text(value_reference)?;
+        match v.access {
+            Access::Text { get, .. } => Ok(get(&self.texts).to_owned()),
+            _ => unreachable!("lookup_text finds String rows only"),
+        }
+    }
+
+    fn set_strings(
+        &mut self,
+        phase: Phase,
+        value_references: &[u32],
+        values: &[&str],
+    ) -> Result<(), String> {
+        let mut texts = self.texts.clone();
+        for (&vr, &value) in value_references.iter().zip(values) {
+            let v = lookup_text(vr)?;
+            settable(v, phase)
+                .map_err(|why| format!("{} = '{value}' refused: {} {why}", v.name, v.name))?;
+            match v.access {
+                Access::Text { set, .. } => set(&mut texts, value.to_owned()),
+                _ => unreachable!("lookup_text finds String rows only"),
+            }
+        }
+        if texts != self.texts {
+            // Fixed parameters only: before initialisation, the preview is stale.
+            self.swimmer = None;
+        }
+        self.texts = texts;
+        Ok(())
+    }
+
+    fn set_resources(&mut self, resources: &Resources) {
+        self.resources = resources.clone();
+    }
+
     fn exit_initialization(&mut self, start_time: f64) -> Result<(), String> {
-        let swimmer = Swimmer::new(self.params.clone(), self.inputs).map_err(|e| e.to_string())?;
+        let params = self.resolved_params()?;
+        let swimmer = Swimmer::new(params.clone(), self.inputs).map_err(|e| e.to_string())?;
+        self.params = params;
         self.swimmer = Some(swimmer);
         self.start_time = start_time;
         self.initialized = true;
@@ -289,6 +356,7 @@ impl Model for EelFmu {
     fn snapshot(&self) -> EelSnapshot {
         EelSnapshot {
             params: self.params.clone(),
+            texts: self.texts.clone(),
             inputs: self.inputs,
             start_time: self.start_time,
             swimmer: self
@@ -321,6 +389,7 @@ impl Model for EelFmu {
         self.warnings.clear();
         self.swimmer = swimmer;
         self.params = s.params.clone();
+        self.texts = s.texts.clone();
         self.inputs = s.inputs;
         self.start_time = s.start_time;
         self.sample_level = s.sample_level;

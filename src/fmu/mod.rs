@@ -6,6 +6,7 @@ pub mod arrays;
 pub mod eel;
 pub mod exchange;
 mod fmi3;
+pub mod profiles;
 pub mod variables;
 
 pub use eel::EelFmu;

@@ -4,6 +4,8 @@
 use sha2::{Digest, Sha256};
 use std::sync::OnceLock;
 
+use serde::{Deserialize, Serialize};
+
 use crate::model::outputs::Outputs;
 use crate::model::params::{GaitInputs, GaitLaw, Params};
 
@@ -19,6 +21,8 @@ pub enum VarType {
     Real,
     Integer,
     Boolean,
+    /// Values are text, read and written apart from the numbers (Access::Text).
+    String,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -38,8 +42,18 @@ pub enum Variability {
     Continuous,
 }
 
+/// The String parameters' values (held by the FMU apart from the model's
+/// numbers, and saved with its FMU state); every default is the start value.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Texts {
+    /// `body.profile`: "" (the parametric body), a shipped profile's name or a CSV path.
+    pub body_profile: String,
+}
+
 /// How a variable is read and written. Parameters and inputs carry a setter;
-/// values are passed as f64 whatever the FMI type (integers and booleans are exact in f64).
+/// values are passed as f64 whatever the FMI type (integers and booleans are
+/// exact in f64), except Strings, which pass as text.
 #[derive(Clone, Copy)]
 pub enum Access {
     Parameter {
@@ -52,6 +66,11 @@ pub enum Access {
     },
     Output {
         get: fn(&Outputs) -> f64,
+    },
+    /// A String parameter.
+    Text {
+        get: fn(&Texts) -> &str,
+        set: fn(&mut Texts, String),
     },
     /// Model exchange: continuous state `index` of the state vector.
     State {
@@ -414,6 +433,22 @@ static TABLE: &[Variable] = &[
     param!("initial.z", 29, Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose height z (e3 up)", p => p.initial.z),
     param!("initial.pitch", 30, Real, Fixed, Some("rad"), Some(-std::f64::consts::FRAC_PI_2), Some(std::f64::consts::FRAC_PI_2), "Initial pitch of the nose direction, nose up positive", p => p.initial.pitch),
     param!("initial.roll", 31, Real, Fixed, Some("rad"), Some(-1e3), Some(1e3), "Initial roll about the nose direction, right side down positive", p => p.initial.roll),
+    Variable {
+        name: "body.profile",
+        value_reference: 41,
+        var_type: VarType::String,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        start: None,
+        unit: None,
+        min: None,
+        max: None,
+        description: "Tabulated body: empty for the parametric body (body.head_length to body.tail_half_height); else a shipped profile's name (anguilliform, paper_default: resources/profiles/NAME.csv) or the path of a CSV file with the header s,half_width,half_height (s = X/L from 0 to 1, half-axes as fractions of body.length, linearly interpolated), which replaces the six parametric shape parameters",
+        access: Access::Text {
+            get: |t: &Texts| t.body_profile.as_str(),
+            set: |t: &mut Texts, v: String| t.body_profile = v,
+        },
+    },
     param!("hydro.cf_scale", 40, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Multiplier of the friction law C_f (both regimes), fitted by eel calibrate", p => p.hydro.cf_scale),
     input!("gait.amplitude", 100, "m", -0.5, 0.5, "A: lateral-deflection amplitude (law 1)", g => g.amplitude),
     input!("gait.curvature_amplitude", 101, "1/m", -50.0, 50.0, "K0: curvature amplitude (law 2)", g => g.curvature_amplitude),
@@ -1080,7 +1115,18 @@ pub fn start_value(v: &Variable) -> Option<f64> {
     match v.access {
         Access::Parameter { get, .. } => Some(get(&Params::default())),
         Access::Input { get, .. } => Some(get(&GaitInputs::default())),
-        Access::Output { .. } | Access::State { .. } | Access::Derivative { .. } => v.start,
+        Access::Output { .. }
+        | Access::Text { .. }
+        | Access::State { .. }
+        | Access::Derivative { .. } => v.start,
+    }
+}
+
+/// The start value of a String variable (None for every other type).
+pub fn start_text(v: &Variable) -> Option<String> {
+    match v.access {
+        Access::Text { get, .. } => Some(get(&Texts::default()).to_owned()),
+        _ => None,
     }
 }
 
@@ -1104,13 +1150,14 @@ pub fn guid_of(table: &[Variable]) -> String {
     hash.update(MODEL_IDENTIFIER.as_bytes());
     for v in table {
         let row = format!(
-            "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{}\n",
+            "{}|{}|{:?}|{:?}|{:?}|{:?}{}|{:?}|{:?}|{:?}|{}\n",
             v.name,
             v.value_reference,
             v.var_type,
             v.causality,
             v.variability,
             start_value(v).map(f64::to_bits),
+            start_text(v).map(|t| format!("{t:?}")).unwrap_or_default(),
             v.unit,
             v.min.map(f64::to_bits),
             v.max.map(f64::to_bits),

@@ -340,18 +340,51 @@ impl Instance {
         (s, out)
     }
 
+    /// String values (copied before the next call, as the standard requires).
+    pub fn get_string(&self, vrs: &[Vr]) -> (Status, Vec<Option<String>>) {
+        let mut out = vec![std::ptr::null(); vrs.len()];
+        // SAFETY: arrays of nvr elements.
+        let s = unsafe { (api().fmi2GetString)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        let texts = out
+            .iter()
+            // SAFETY: the FMU hands out NUL-terminated strings valid until the next call.
+            .map(|&p| (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()))
+            .collect();
+        (s, texts)
+    }
+
+    pub fn set_string(&self, vrs: &[Vr], values: &[&str]) -> Status {
+        let owned: Vec<CString> = values.iter().map(|v| CString::new(*v).unwrap()).collect();
+        let pointers: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
+        self.set_string_raw(vrs, &pointers)
+    }
+
+    /// fmi2SetString with the importer's own pointers (NULL, bad UTF-8...).
+    pub fn set_string_raw(&self, vrs: &[Vr], values: &[*const c_char]) -> Status {
+        assert_eq!(vrs.len(), values.len());
+        // SAFETY: arrays of nvr elements; each pointer NULL or NUL-terminated.
+        unsafe { (api().fmi2SetString)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+
     /// Asserts that every parameter and input reads back its start value, bit for bit.
     pub fn assert_start_values(&self, context: &str) {
-        use eelswimmer::fmu::variables::{self, Causality, VarType, start_value};
+        use eelswimmer::fmu::variables::{self, Causality, VarType, start_text, start_value};
         for v in variables::variables()
             .iter()
             .filter(|v| !matches!(v.causality, Causality::Output | Causality::Local))
         {
+            if v.var_type == VarType::String {
+                let (status, got) = self.get_string(&[v.value_reference]);
+                assert_eq!(status, OK, "{} {context}", v.name);
+                assert_eq!(got[0], start_text(v), "{} {context}", v.name);
+                continue;
+            }
             let start = start_value(v).unwrap();
             let got = match v.var_type {
                 VarType::Real => self.reals(&[v.value_reference])[0],
                 VarType::Integer => f64::from(self.get_integer(&[v.value_reference]).1[0]),
                 VarType::Boolean => f64::from(self.get_boolean(&[v.value_reference]).1[0]),
+                VarType::String => unreachable!("handled above"),
             };
             assert_eq!(got.to_bits(), start.to_bits(), "{} {context}", v.name);
         }

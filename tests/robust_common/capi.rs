@@ -132,6 +132,7 @@ impl Fmu {
                 VarType::Real => fmi::fmi2SetReal(self.c, r.as_ptr(), 1, &value),
                 VarType::Integer => fmi::fmi2SetInteger(self.c, r.as_ptr(), 1, &(value as c_int)),
                 VarType::Boolean => fmi::fmi2SetBoolean(self.c, r.as_ptr(), 1, &(value as c_int)),
+                VarType::String => panic!("{name} is a String: a number cannot be set"),
             }
         }
     }

@@ -125,3 +125,29 @@ pub unsafe fn string<'a>(s: *const c_char) -> Option<std::borrow::Cow<'a, str>> 
     // SAFETY: caller's guarantee.
     (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_string_lossy())
 }
+
+/// The importer's String values as UTF-8, all or none: a NULL pointer or
+/// bytes that are not UTF-8 are refused, naming the element and its value
+/// reference.
+///
+/// # Safety
+/// Each non-NULL pointer of `values` is NUL-terminated and lives for the call.
+pub unsafe fn utf8_strings<'a>(
+    values: &[*const c_char],
+    value_references: &[u32],
+) -> Result<Vec<&'a str>, String> {
+    values
+        .iter()
+        .zip(value_references)
+        .enumerate()
+        .map(|(i, (&p, vr))| {
+            if p.is_null() {
+                return Err(format!("value[{i}] (value reference {vr}) is NULL"));
+            }
+            // SAFETY: caller's guarantee.
+            unsafe { CStr::from_ptr(p) }
+                .to_str()
+                .map_err(|e| format!("value[{i}] (value reference {vr}) is not valid UTF-8: {e}"))
+        })
+        .collect()
+}

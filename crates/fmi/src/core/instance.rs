@@ -1,13 +1,16 @@
 //! One FMU instance: the model, the FMI-level clock and state, the logger and
 //! the FMU states handed out. Only safe code, and no FMI version's C types: a
 //! front end turns the importer's pointers into slices and calls these methods.
+use std::ffi::CString;
 use std::fmt::Display;
 
 use serde::{Deserialize, Serialize};
 
 use super::blob;
 use super::logger::{Category, Logger};
-use super::model::{CoSimulation, EventUpdate, Model, Phase, Refusal, StepFailure, ValueType};
+use super::model::{
+    CoSimulation, EventUpdate, Model, Phase, Refusal, Resources, StepFailure, ValueType,
+};
 use super::state::{Mask, State};
 use super::status::Status;
 use super::store::{Handle, Store};
@@ -53,6 +56,12 @@ pub struct Instance<M: Model> {
     calling: &'static str,
     /// Instantiated for model exchange (else co-simulation).
     model_exchange: bool,
+    /// Where the FMU's resources are, given again to the model after a reset.
+    resources: Resources,
+    /// The strings of the last get_strings: the importer reads them through
+    /// the pointers handed out, which must stay valid until the next call on
+    /// the instance (FMI 2.0 section 2.1.7, FMI 3.0 section 2.2.6.2).
+    returned_strings: Vec<CString>,
 }
 
 fn time_tolerance(a: f64, b: f64) -> f64 {
@@ -68,7 +77,16 @@ impl<M: Model> Instance<M> {
             saved: Store::default(),
             calling: "instantiation",
             model_exchange: false,
+            resources: Err("the importer gave no resource location".into()),
+            returned_strings: Vec::new(),
         }
+    }
+
+    /// Tells the model where the FMU's resources are (instantiation).
+    pub fn with_resources(mut self, resources: Resources) -> Self {
+        self.model.set_resources(&resources);
+        self.resources = resources;
+        self
     }
 
     /// An instance for model exchange: initialisation ends in event mode.
@@ -210,6 +228,7 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) -> Status {
         self.clock = Clock::instantiated();
         self.model = M::new();
+        self.model.set_resources(&self.resources);
         Status::Ok
     }
 
@@ -230,18 +249,26 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// The phase a set happens in, from the instance state.
+    fn set_phase(&self) -> Result<Phase, Status> {
+        match self.clock.state {
+            State::Instantiated => Ok(Phase::Instantiated),
+            State::InitializationMode => Ok(Phase::Initialization),
+            State::StepComplete | State::EventMode => Ok(Phase::StepComplete),
+            State::ContinuousTimeMode => Ok(Phase::ContinuousTime),
+            other => Err(self.reject(format_args!("cannot set values in state {other:?}"))),
+        }
+    }
+
     pub fn set_values(
         &mut self,
         value_type: ValueType,
         value_references: &[u32],
         values: &[f64],
     ) -> Status {
-        let phase = match self.clock.state {
-            State::Instantiated => Phase::Instantiated,
-            State::InitializationMode => Phase::Initialization,
-            State::StepComplete | State::EventMode => Phase::StepComplete,
-            State::ContinuousTimeMode => Phase::ContinuousTime,
-            other => return self.reject(format_args!("cannot set values in state {other:?}")),
+        let phase = match self.set_phase() {
+            Ok(phase) => phase,
+            Err(status) => return status,
         };
         match self.model.set(phase, value_type, value_references, values) {
             Ok(()) => Status::Ok,
@@ -249,11 +276,34 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// String variables: there are none, so any value reference is unknown.
-    pub fn no_strings(&self, value_references: &[u32]) -> Status {
-        match value_references.first() {
-            None => Status::Ok,
-            Some(vr) => self.reject(format_args!("unknown String value reference {vr}")),
+    /// Reads String values, all or none: the strings are kept by the instance
+    /// (until the next get_strings) and returned for the front end to hand
+    /// out as C pointers.
+    pub fn get_strings(&mut self, value_references: &[u32]) -> Result<&[CString], Status> {
+        let mut strings = Vec::with_capacity(value_references.len());
+        for &vr in value_references {
+            let value = self.model.get_string(vr).map_err(|e| self.reject(e))?;
+            let c_string = CString::new(value).map_err(|_| {
+                self.reject(format_args!(
+                    "the String value of value reference {vr} holds a NUL character"
+                ))
+            })?;
+            strings.push(c_string);
+        }
+        self.returned_strings = strings;
+        Ok(&self.returned_strings)
+    }
+
+    /// Writes String values, all or none (the front end has checked that each
+    /// is valid UTF-8).
+    pub fn set_strings(&mut self, value_references: &[u32], values: &[&str]) -> Status {
+        let phase = match self.set_phase() {
+            Ok(phase) => phase,
+            Err(status) => return status,
+        };
+        match self.model.set_strings(phase, value_references, values) {
+            Ok(()) => Status::Ok,
+            Err(e) => self.reject(e),
         }
     }
 

@@ -9,12 +9,14 @@
 //! - [`instance`]: one instance: model, clock, logger, FMU states (safe code).
 //! - [`store`]: the FMU states handed out, under handles that are never reused.
 //! - [`blob`]: the serialised FMU state format.
+//! - [`resources`]: the FMU's resources folder as the importer names it.
 //! - [`boundary`]: the C-boundary guard: instance pointers, panics, re-entry.
 pub mod blob;
 pub mod boundary;
 pub mod instance;
 pub mod logger;
 pub mod model;
+pub mod resources;
 pub mod state;
 pub mod status;
 pub mod store;

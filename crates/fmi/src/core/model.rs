@@ -9,10 +9,16 @@
 //!
 //! The model knows nothing of the calling sequence; it is told the [`Phase`]
 //! in which a value is set and decides which variables may be set then.
+use std::path::PathBuf;
+
 use serde::{Serialize, de::DeserializeOwned};
 
-/// The types a model exposes through get/set. Strings are not supported:
-/// every String value reference is unknown.
+/// Where the importer unpacked the FMU's `resources` folder (from
+/// fmuResourceLocation in FMI 2, resourcePath in FMI 3), or why it is not known.
+pub type Resources = Result<PathBuf, String>;
+
+/// The types a model exposes through get/set as f64. Strings travel apart
+/// ([`Model::get_string`], [`Model::set_strings`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ValueType {
     Real,
@@ -98,6 +104,29 @@ pub trait Model {
         value_references: &[u32],
         values: &[f64],
     ) -> Result<(), String>;
+
+    /// Reads one String variable. A model without String variables keeps the
+    /// default, which refuses every value reference.
+    fn get_string(&self, value_reference: u32) -> Result<String, String> {
+        Err(format!("unknown String value reference {value_reference}"))
+    }
+
+    /// Writes String values, all or none, like [`Model::set`].
+    fn set_strings(
+        &mut self,
+        _phase: Phase,
+        value_references: &[u32],
+        _values: &[&str],
+    ) -> Result<(), String> {
+        match value_references.first() {
+            None => Ok(()),
+            Some(vr) => Err(format!("unknown String value reference {vr}")),
+        }
+    }
+
+    /// Told at instantiation and after every reset where the FMU's resources
+    /// are; a model that ships no resources ignores it.
+    fn set_resources(&mut self, _resources: &Resources) {}
 
     /// Leaving initialisation mode: build the model from the values set; on
     /// error the model's message is returned.

@@ -114,7 +114,7 @@ pub unsafe fn instantiate<M: CoSimulation>(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     guid: fmi2String,
-    _resource_location: fmi2String,
+    resource_location: fmi2String,
     functions: *const fmi2CallbackFunctions,
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
@@ -167,7 +167,10 @@ pub unsafe fn instantiate<M: CoSimulation>(
         } else {
             Instance::<M>::new(logger)
         };
-        boundary::into_raw(instance)
+        // SAFETY: caller's guarantee on strings.
+        let location = unsafe { string(resource_location) };
+        let resources = crate::core::resources::from_uri(location.as_deref());
+        boundary::into_raw(instance.with_resources(resources))
     });
     result.unwrap_or(std::ptr::null_mut())
 }
@@ -368,10 +371,20 @@ pub unsafe fn get_string<M: CoSimulation>(
     unsafe {
         guarded::<M>(function, c, |inst| {
             // SAFETY: `nvr` elements each (module contract).
-            let (Some(refs), Some(_)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
+            let (Some(refs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
                 return null_argument(inst, "vr[] or value[]");
             };
-            inst.no_strings(refs)
+            match inst.get_strings(refs) {
+                Ok(strings) => {
+                    // The pointers stay valid until the next get_strings on
+                    // this instance, which keeps the CStrings.
+                    for (o, s) in out.iter_mut().zip(strings) {
+                        *o = s.as_ptr();
+                    }
+                    Status::Ok
+                }
+                Err(status) => status,
+            }
         })
     }
 }
@@ -466,10 +479,14 @@ pub unsafe fn set_string<M: CoSimulation>(
     unsafe {
         guarded::<M>(function, c, |inst| {
             // SAFETY: `nvr` elements each (module contract).
-            let (Some(refs), Some(_)) = (slice(vr, nvr), slice(value, nvr)) else {
+            let (Some(refs), Some(given)) = (slice(vr, nvr), slice(value, nvr)) else {
                 return null_argument(inst, "vr[] or value[]");
             };
-            inst.no_strings(refs)
+            // SAFETY: each non-NULL element is NUL-terminated (module contract).
+            match boundary::utf8_strings(given, refs) {
+                Ok(values) => inst.set_strings(refs, &values),
+                Err(e) => inst.reject(e),
+            }
         })
     }
 }

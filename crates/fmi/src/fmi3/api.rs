@@ -128,7 +128,7 @@ fn log_refusal(logger: &Logger, function: &str, message: &str) -> fmi3Instance {
 pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
     _instance_name: fmi3String,
     token: fmi3String,
-    _resource_path: fmi3String,
+    resource_path: fmi3String,
     _visible: fmi3Boolean,
     logging_on: fmi3Boolean,
     event_mode_used: fmi3Boolean,
@@ -164,8 +164,11 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
                  provides no intermediate update (providesIntermediateUpdate is false)"
             ));
         }
+        // SAFETY: caller's guarantee on strings.
+        let path = unsafe { string(resource_path) };
+        let resources = crate::core::resources::from_path(path.as_deref());
         // Early return is never used: every step runs to its end.
-        boundary::into_raw(Instance::<M>::new(logger))
+        boundary::into_raw(Instance::<M>::new(logger).with_resources(resources))
     });
     result.unwrap_or(std::ptr::null_mut())
 }
@@ -537,6 +540,79 @@ pub unsafe fn set_boolean<M: Fmi3Model>(
             |v| f64::from(u8::from(is_true(v))),
         )
     }
+}
+
+/// String values: one per value reference (no String arrays), kept by the
+/// instance until the next get so that the pointers handed out stay valid.
+///
+/// # Safety
+/// Module contract; `vr` NULL or `nvr` elements, `values` NULL or `n_values`.
+pub unsafe fn get_string<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *mut fmi3String,
+    n_values: usize,
+) -> fmi3Status {
+    // SAFETY: module contract.
+    unsafe {
+        guarded::<M>(function, instance, |inst| {
+            // SAFETY: the lengths of the module contract, distinct arrays.
+            let (Some(refs), Some(out)) = (slice(vr, nvr), slice_mut(values, n_values)) else {
+                return null_argument(inst, "valueReferences[] or values[]");
+            };
+            if n_values != nvr {
+                return string_count(inst, nvr, n_values);
+            }
+            match inst.get_strings(refs) {
+                Ok(strings) => {
+                    for (o, s) in out.iter_mut().zip(strings) {
+                        *o = s.as_ptr();
+                    }
+                    Status::Ok
+                }
+                Err(status) => status,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// Module contract; `vr` NULL or `nvr` elements, `values` NULL or `n_values`
+/// NULL or NUL-terminated strings.
+pub unsafe fn set_string<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *const fmi3String,
+    n_values: usize,
+) -> fmi3Status {
+    // SAFETY: module contract.
+    unsafe {
+        guarded::<M>(function, instance, |inst| {
+            // SAFETY: the lengths of the module contract.
+            let (Some(refs), Some(given)) = (slice(vr, nvr), slice(values, n_values)) else {
+                return null_argument(inst, "valueReferences[] or values[]");
+            };
+            if n_values != nvr {
+                return string_count(inst, nvr, n_values);
+            }
+            // SAFETY: each non-NULL element is NUL-terminated (module contract).
+            match boundary::utf8_strings(given, refs) {
+                Ok(strings) => inst.set_strings(refs, &strings),
+                Err(e) => inst.reject(e),
+            }
+        })
+    }
+}
+
+/// The model has no String arrays: one value per value reference.
+fn string_count<M: Fmi3Model>(inst: &Instance<M>, nvr: usize, n_values: usize) -> Status {
+    inst.reject(format_args!(
+        "nValues = {n_values}, but the {nvr} String value references take {nvr} values"
+    ))
 }
 
 /// Get and set of a type of which the model has no variable: any value

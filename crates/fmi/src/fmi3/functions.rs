@@ -144,8 +144,8 @@ macro_rules! fmi3_function_table {
                     => get_boolean(instance, valueReferences, nValueReferences, values, nValues);
                 GetString [READABLE]
                 fn fmi3GetString(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: usize,
-                    _values: *mut fmi3String, _nValues: usize) -> fmi3Status
-                    => no_variables_of_type(instance, valueReferences, nValueReferences, "String");
+                    values: *mut fmi3String, nValues: usize) -> fmi3Status
+                    => get_string(instance, valueReferences, nValueReferences, values, nValues);
                 GetBinary [READABLE]
                 fn fmi3GetBinary(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: usize,
                     _valueSizes: *mut usize, _values: *mut fmi3Binary, _nValues: usize) -> fmi3Status
@@ -201,8 +201,8 @@ macro_rules! fmi3_function_table {
                     => set_boolean(instance, valueReferences, nValueReferences, values, nValues);
                 SetString [WRITABLE]
                 fn fmi3SetString(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: usize,
-                    _values: *const fmi3String, _nValues: usize) -> fmi3Status
-                    => no_variables_of_type(instance, valueReferences, nValueReferences, "String");
+                    values: *const fmi3String, nValues: usize) -> fmi3Status
+                    => set_string(instance, valueReferences, nValueReferences, values, nValues);
                 SetBinary [WRITABLE]
                 fn fmi3SetBinary(instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: usize,
                     _valueSizes: *const usize, _values: *const fmi3Binary, _nValues: usize) -> fmi3Status
