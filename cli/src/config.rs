@@ -4,6 +4,8 @@
 //! ```toml
 //! [body]            # = Params.body, likewise [fluid] [hydro] [gait] [solver] [initial]
 //! length = 1.0
+//! profile = "anguilliform"  # optional: a shipped profile's name or a CSV path
+//!                           # (relative to this file), as the FMU's body.profile
 //! [inputs]          # = GaitInputs at t = 0
 //! amplitude = 0.08
 //! [[schedule]]      # from t = 5 s on; the inputs not named keep their values
@@ -17,6 +19,7 @@ use eelswimmer::fmu::variables::{self, Access};
 use eelswimmer::model::params::{
     BodyParams, FluidParams, GaitParams, HydroParams, InitialParams, SolverParams,
 };
+use eelswimmer::model::profile::BodyProfile;
 use eelswimmer::{GaitInputs, Params};
 use serde::Deserialize;
 
@@ -24,7 +27,9 @@ use serde::Deserialize;
 #[derive(Debug, Default, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 struct ConfigFile {
-    body: BodyParams,
+    /// BodyParams' fields, and `profile` as the FMU's String parameter
+    /// body.profile takes it (a name or a path, not the table itself).
+    body: toml::Table,
     fluid: FluidParams,
     hydro: HydroParams,
     gait: GaitParams,
@@ -32,6 +37,45 @@ struct ConfigFile {
     initial: InitialParams,
     inputs: GaitInputs,
     schedule: Vec<toml::Table>,
+}
+
+/// The profiles shipped with the FMU (`profiles/` of the repository), built
+/// into the command so that a name works wherever it runs.
+pub const SHIPPED_PROFILES: &[(&str, &str)] = &[
+    (
+        "anguilliform",
+        include_str!("../../profiles/anguilliform.csv"),
+    ),
+    (
+        "paper_default",
+        include_str!("../../profiles/paper_default.csv"),
+    ),
+];
+
+/// The table `value` names: a shipped profile (a bare name, as for the FMU's
+/// body.profile) or a CSV file, a relative path taken from `base`.
+pub fn load_profile(value: &str, base: &Path) -> Result<Option<BodyProfile>> {
+    if value.is_empty() {
+        return Ok(None);
+    }
+    let profile = if eelswimmer::fmu::profiles::is_shipped_name(value) {
+        let (_, text) = SHIPPED_PROFILES
+            .iter()
+            .find(|(name, _)| *name == value)
+            .ok_or_else(|| {
+                let names: Vec<&str> = SHIPPED_PROFILES.iter().map(|(n, _)| *n).collect();
+                anyhow!(
+                    "body.profile = '{value}': no shipped profile of that name (shipped: {})",
+                    names.join(", ")
+                )
+            })?;
+        BodyProfile::parse(value, text)
+    } else {
+        BodyProfile::read(&base.join(value))
+    };
+    Ok(Some(
+        profile.map_err(|e| anyhow!("body.profile = '{value}': {e}"))?,
+    ))
 }
 
 /// A change of some gait inputs at a time, as written (resolved against the
@@ -55,11 +99,27 @@ impl RunConfig {
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("cannot read config {}", path.display()))?;
-        Self::from_toml(&text).with_context(|| format!("in config {}", path.display()))
+        let base = path.parent().unwrap_or(Path::new("."));
+        Self::from_toml_in(&text, base).with_context(|| format!("in config {}", path.display()))
     }
 
+    /// A configuration whose relative paths (a body profile) start from the
+    /// working directory.
+    #[cfg(test)]
     pub fn from_toml(text: &str) -> Result<Self> {
+        Self::from_toml_in(text, Path::new("."))
+    }
+
+    fn from_toml_in(text: &str, base: &Path) -> Result<Self> {
         let file: ConfigFile = toml::from_str(text)?;
+        let mut table = file.body;
+        let profile = match table.remove("profile") {
+            None => String::new(),
+            Some(toml::Value::String(p)) => p,
+            Some(other) => bail!("[body] profile must be a string (a name or a path), not {other}"),
+        };
+        let mut body: BodyParams = table.try_into().context("in [body]")?;
+        body.profile = load_profile(&profile, base)?;
         let schedule = file
             .schedule
             .into_iter()
@@ -70,7 +130,7 @@ impl RunConfig {
             .collect::<Result<Vec<_>>>()?;
         Ok(RunConfig {
             params: Params {
-                body: file.body,
+                body,
                 fluid: file.fluid,
                 hydro: file.hydro,
                 gait: file.gait,
@@ -223,6 +283,42 @@ mod tests {
         assert_eq!(switches[1].step, 4);
         assert_eq!(switches[1].inputs.frequency, 1.0);
         assert_eq!(switches[1].inputs.alpha, 2.5);
+    }
+
+    #[test]
+    fn a_body_profile_is_loaded_by_name_or_path() {
+        let c = RunConfig::from_toml("[body]\nprofile = \"anguilliform\"\n").unwrap();
+        let p = c.params.body.profile.expect("a table");
+        assert_eq!(p.source, "anguilliform");
+        assert_eq!(p.s.first(), Some(&0.0));
+        let none = RunConfig::from_toml("[body]\nlength = 2.0\n").unwrap();
+        assert_eq!(
+            (none.params.body.profile, none.params.body.length),
+            (None, 2.0)
+        );
+        let e = RunConfig::from_toml("[body]\nprofile = \"salmon\"\n").unwrap_err();
+        assert!(format!("{e:#}").contains("no shipped profile"), "{e:#}");
+        let e = RunConfig::from_toml("[body]\nprofile = \"missing/body.csv\"\n").unwrap_err();
+        let e = format!("{e:#}");
+        assert!(
+            e.contains("missing/body.csv") && e.contains("cannot read"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_built_in_profiles_are_the_shipped_files() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../profiles");
+        let mut on_disk: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| {
+                let name = e.unwrap().file_name().into_string().unwrap();
+                name.strip_suffix(".csv").map(str::to_owned)
+            })
+            .collect();
+        on_disk.sort();
+        let built_in: Vec<&str> = SHIPPED_PROFILES.iter().map(|(n, _)| *n).collect();
+        assert_eq!(on_disk, built_in);
     }
 
     #[test]

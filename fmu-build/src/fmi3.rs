@@ -40,7 +40,11 @@ pub fn fmu3_bytes(shared_library: &[u8]) -> Result<Vec<u8>, String> {
         (DOC_ENTRY, documentation.as_bytes(), 0o644),
         (ICON_ENTRY, &icon, 0o644),
     ];
-    contents.extend(profiles.iter().map(|(n, b)| (n.as_str(), b.as_slice(), 0o644)));
+    contents.extend(
+        profiles
+            .iter()
+            .map(|(n, b)| (n.as_str(), b.as_slice(), 0o644)),
+    );
     package(&contents).map_err(|e| format!("zip: {e}"))
 }
 

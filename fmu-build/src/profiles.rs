@@ -41,7 +41,10 @@ mod tests {
     #[test]
     fn the_shipped_profiles_are_packed_under_resources() {
         let names: Vec<String> = entries().unwrap().into_iter().map(|(n, _)| n).collect();
-        for expected in ["resources/profiles/anguilliform.csv", "resources/profiles/paper_default.csv"] {
+        for expected in [
+            "resources/profiles/anguilliform.csv",
+            "resources/profiles/paper_default.csv",
+        ] {
             assert!(names.iter().any(|n| n == expected), "{names:?}");
         }
     }

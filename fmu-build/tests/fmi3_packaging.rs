@@ -16,7 +16,14 @@ fn the_fmi3_archive_is_reproducible_and_laid_out_for_fmi3() {
     assert_eq!(fmu, fmu3_bytes(&so).unwrap(), "same inputs, same bytes");
     let entries = listing(&fmu).unwrap();
     let names: Vec<&str> = entries.iter().map(|(n, _, _)| n.as_str()).collect();
-    assert_eq!(names, ENTRIES);
+    let profiles: Vec<String> = fmu_build::profiles::entries()
+        .unwrap()
+        .into_iter()
+        .map(|(n, _)| n)
+        .collect();
+    let mut expected: Vec<&str> = ENTRIES.to_vec();
+    expected.extend(profiles.iter().map(String::as_str));
+    assert_eq!(names, expected);
     for (name, _, mode) in &entries {
         let expected = if name == SO_ENTRY { 0o755 } else { 0o644 };
         assert_eq!(mode.map(|m| m & 0o777), Some(expected), "{name}");

@@ -43,7 +43,8 @@ fn written_file_equals_the_packaged_bytes() {
 }
 
 #[test]
-fn archive_holds_the_entries_then_the_icon_and_the_evidence_deflated_with_fixed_modes() {
+fn archive_holds_the_entries_then_the_icon_the_profiles_and_the_evidence_deflated_with_fixed_modes()
+{
     let entries = listing(fmu()).unwrap();
     let names: Vec<&str> = entries.iter().map(|(n, _, _)| n.as_str()).collect();
     let mut evidence: Vec<String> = [MANIFEST, EXPERIMENTS, STIMULI, REFERENCES]
@@ -52,8 +53,14 @@ fn archive_holds_the_entries_then_the_icon_and_the_evidence_deflated_with_fixed_
         .chain([EVIDENCE_DOC.to_owned()])
         .collect();
     evidence.sort();
+    let profiles: Vec<String> = fmu_build::profiles::entries()
+        .unwrap()
+        .into_iter()
+        .map(|(n, _)| n)
+        .collect();
     let mut expected: Vec<&str> = ENTRIES.to_vec();
     expected.push(icon::ENTRY);
+    expected.extend(profiles.iter().map(String::as_str));
     expected.extend(evidence.iter().map(String::as_str));
     assert_eq!(names, expected);
     for (name, method, mode) in &entries {

@@ -59,7 +59,8 @@ fn var_type(value_type: ValueType) -> VarType {
 }
 
 fn lookup_text(vr: u32) -> Result<&'static Variable, String> {
-    variables::find(VarType::String, vr).ok_or_else(|| format!("unknown String value reference {vr}"))
+    variables::find(VarType::String, vr)
+        .ok_or_else(|| format!("unknown String value reference {vr}"))
 }
 
 fn lookup(value_type: ValueType, vr: u32) -> Result<&'static Variable, String> {
@@ -282,7 +283,9 @@ impl Model for EelFmu {
                 Access::Output { .. } | Access::State { .. } | Access::Derivative { .. } => {
                     unreachable!("outputs and locals are not settable")
                 }
-                Access::Text { .. } => unreachable!("lookup finds String rows for set_strings only"),
+                Access::Text { .. } => {
+                    unreachable!("lookup finds String rows for set_strings only")
+                }
             }
         }
         if self.initialized {

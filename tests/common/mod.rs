@@ -348,7 +348,9 @@ impl Instance {
         let texts = out
             .iter()
             // SAFETY: the FMU hands out NUL-terminated strings valid until the next call.
-            .map(|&p| (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()))
+            .map(|&p| {
+                (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
+            })
             .collect();
         (s, texts)
     }

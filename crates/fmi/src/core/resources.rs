@@ -71,7 +71,11 @@ mod tests {
 
     #[test]
     fn other_locations_are_kept_as_the_reason() {
-        for uri in ["http://example.org/r", "not a URI at all", "file://server/share/r"] {
+        for uri in [
+            "http://example.org/r",
+            "not a URI at all",
+            "file://server/share/r",
+        ] {
             let e = from_uri(Some(uri)).unwrap_err();
             assert!(e.contains(uri) && e.contains("not a local file URI"), "{e}");
         }
