@@ -591,3 +591,103 @@ fn debug_logging_switches_declared_categories_and_refuses_others() {
     assert_eq!(f.get64(&[0], 1).0, OK);
     assert_eq!(f.last_message(), "logCalls: fmi3GetFloat64");
 }
+
+/// The packaged FMI 3 archive unpacked; its resources folder with the trailing
+/// separator FMI 3.0 section 2.3.1 asks for.
+fn fmi3_resource_path() -> CString {
+    let dir =
+        std::env::temp_dir().join(format!("eelswimmer-fmi3-resources-{}", std::process::id()));
+    let file = std::fs::File::open(fmu3_path()).expect("the FMI 3 archive");
+    zip::ZipArchive::new(file)
+        .expect("a zip archive")
+        .extract(&dir)
+        .expect("unpack");
+    CString::new(format!("{}/resources/", dir.display())).unwrap()
+}
+
+fn get_strings(f: &Fmu, vrs: &[u32], n_values: usize) -> (fmi3Status, Vec<String>) {
+    let mut values = vec![null(); n_values];
+    // SAFETY: a live instance, arrays of the lengths given.
+    let status = unsafe {
+        (lib().fmi3GetString)(f.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr(), n_values)
+    };
+    let texts = values
+        .iter()
+        .filter(|p| !p.is_null())
+        // SAFETY: NUL-terminated strings valid until the next call on the instance.
+        .map(|&p| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
+        .collect();
+    (status, texts)
+}
+
+fn set_strings(f: &Fmu, vrs: &[u32], values: &[&CStr]) -> fmi3Status {
+    let pointers: Vec<_> = values.iter().map(|v| v.as_ptr()).collect();
+    // SAFETY: a live instance, arrays of the lengths given.
+    unsafe {
+        (lib().fmi3SetString)(
+            f.c,
+            vrs.as_ptr(),
+            vrs.len(),
+            pointers.as_ptr(),
+            pointers.len(),
+        )
+    }
+}
+
+#[test]
+fn body_profile_is_a_string_found_through_the_resource_path() {
+    let log: Box<Log> = Box::default();
+    let path = fmi3_resource_path();
+    // SAFETY: valid strings and callback; the log outlives the instance.
+    let c = unsafe {
+        (lib().fmi3InstantiateCoSimulation)(
+            c"eel".as_ptr(),
+            token().as_ptr(),
+            path.as_ptr(),
+            0,
+            0,
+            0,
+            0,
+            null(),
+            0,
+            &*log as *const Log as *mut c_void,
+            Some(record),
+            None,
+        )
+    };
+    assert!(!c.is_null(), "{:?}", log.lock().unwrap());
+    let f = Fmu { c, log };
+    let profile = vr("body.profile");
+    assert_eq!(get_strings(&f, &[profile], 1), (OK, vec![String::new()]));
+    assert_eq!(set_strings(&f, &[profile], &[c"anguilliform"]), OK);
+    assert_eq!(
+        get_strings(&f, &[profile], 2).0,
+        ERROR,
+        "nValues must be nvr"
+    );
+    assert!(
+        f.last_message().contains("nValues = 2"),
+        "{}",
+        f.last_message()
+    );
+    assert_eq!(
+        get_strings(&f, &[profile], 1),
+        (OK, vec!["anguilliform".into()])
+    );
+    assert_eq!(f.enter_init(0.0, None), OK);
+    // SAFETY: a live instance.
+    assert_eq!(
+        unsafe { (lib().fmi3ExitInitializationMode)(f.c) },
+        OK,
+        "{:?}",
+        f.messages()
+    );
+    f.run(0, 100);
+    let x = f.get64(&[vr("head.x")], 1).1[0];
+    assert!(x > 0.05, "the anguilliform body swam to x = {x} in 1 s");
+    assert_eq!(
+        set_strings(&f, &[profile], &[c""]),
+        ERROR,
+        "a fixed parameter"
+    );
+}

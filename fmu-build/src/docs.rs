@@ -67,6 +67,22 @@ variables at their start values gets the planar swimmer, with the same numbers.<
 <p>{body}</p>
 <p>The default body (the <code>body.*</code> parameters' start values): a
 half-ellipsoid head, then a linear taper to the tail, with elliptic sections.</p>
+<p>Another body: the String parameter <code>body.profile</code>. Empty (its start
+value) keeps the parametric body; a name picks a profile shipped in this FMU's
+<code>resources/profiles/NAME.csv</code> (<code>anguilliform</code>: the body of Kern
+&amp; Koumoutsakos 2006 and Gazzola et al. 2011, with a finite tail fin in height;
+<code>paper_default</code>: the default body as a table); anything else is the path
+of a CSV file with the header <code>s,half_width,half_height</code>: s = X/L strictly
+increasing from 0 to 1, the half-axes as fractions of <code>body.length</code>,
+linearly interpolated between rows, at least two rows, <code>#</code> lines are
+comments. The table replaces the six parametric shape parameters
+(<code>body.head_length</code> to <code>body.tail_half_height</code>, then ignored);
+the head, for its axial added mass and frontal area, ends where the section area is
+largest. A bad table (unsorted or out-of-range s, a negative or non-numeric value, a
+missing or misspelt column, too few rows, an unreadable file, an unknown name) makes
+<code>fmi2ExitInitializationMode</code> answer <code>fmi2Error</code>, with a log
+message naming the file, the line and the problem; after <code>fmi2Reset</code>
+another value can be set.</p>
 
 <h2>In three dimensions</h2>
 <ul>
