@@ -658,7 +658,13 @@ fn body_profile_is_a_string_found_through_the_resource_path() {
     assert!(!c.is_null(), "{:?}", log.lock().unwrap());
     let f = Fmu { c, log };
     let profile = vr("body.profile");
-    assert_eq!(get_strings(&f, &[profile], 1), (OK, vec![String::new()]));
+    // Set before initialisation, read in initialisation mode (the standard's states).
+    assert_eq!(set_strings(&f, &[profile], &[c"paper_default"]), OK);
+    assert_eq!(f.enter_init(0.0, None), OK);
+    assert_eq!(
+        get_strings(&f, &[profile], 1),
+        (OK, vec!["paper_default".into()])
+    );
     assert_eq!(set_strings(&f, &[profile], &[c"anguilliform"]), OK);
     assert_eq!(
         get_strings(&f, &[profile], 2).0,
@@ -674,7 +680,6 @@ fn body_profile_is_a_string_found_through_the_resource_path() {
         get_strings(&f, &[profile], 1),
         (OK, vec!["anguilliform".into()])
     );
-    assert_eq!(f.enter_init(0.0, None), OK);
     // SAFETY: a live instance.
     assert_eq!(
         unsafe { (lib().fmi3ExitInitializationMode)(f.c) },
@@ -682,9 +687,9 @@ fn body_profile_is_a_string_found_through_the_resource_path() {
         "{:?}",
         f.messages()
     );
-    f.run(0, 100);
+    f.run(0, 300);
     let x = f.get64(&[vr("head.x")], 1).1[0];
-    assert!(x > 0.05, "the anguilliform body swam to x = {x} in 1 s");
+    assert!(x > 0.3, "the anguilliform body swam to x = {x} in 3 s");
     assert_eq!(
         set_strings(&f, &[profile], &[c""]),
         ERROR,

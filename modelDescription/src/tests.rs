@@ -1,5 +1,5 @@
 use super::*;
-use eelswimmer::fmu::variables::{guid, guid_of, start_value, variables};
+use eelswimmer::fmu::variables::{guid, guid_of, start_text, start_value, variables};
 
 fn packaged() -> ModelDescription {
     parse(&model_description_xml()).expect("our own XML parses")
@@ -25,11 +25,16 @@ fn parsed_variables_equal_the_table_row_by_row() {
             row.unit.filter(|_| row.var_type == VarType::Real)
         );
         assert_eq!(v.description, row.description);
-        let bounded = row.var_type != VarType::Boolean;
+        let bounded = !matches!(row.var_type, VarType::Boolean | VarType::String);
         assert_eq!(v.min, row.min.filter(|_| bounded), "{}", row.name);
         assert_eq!(v.max, row.max.filter(|_| bounded), "{}", row.name);
         match row.causality {
             Causality::Output | Causality::Local => assert_eq!(v.start, None, "{}", row.name),
+            _ if row.var_type == VarType::String => {
+                assert_eq!(v.start, None, "{}", row.name);
+                assert_eq!(v.start_text, start_text(row), "{}", row.name);
+                assert!(v.start_text.is_some(), "{}", row.name);
+            }
             _ => {
                 let start = start_value(row).expect("parameters and inputs have a start");
                 assert_eq!(
@@ -50,7 +55,11 @@ fn initial_follows_the_standard_for_each_causality() {
         match v.causality {
             Causality::Parameter => {
                 assert_eq!(v.initial, Some(Initial::Exact), "{}", v.name);
-                assert!(v.start.is_some(), "{}", v.name);
+                let has_start = match v.var_type {
+                    VarType::String => v.start_text.is_some(),
+                    _ => v.start.is_some(),
+                };
+                assert!(has_start, "{}", v.name);
             }
             Causality::Input => {
                 assert_eq!(v.initial, None, "{}", v.name);
@@ -232,4 +241,22 @@ fn malformed_value_reference_is_an_error_naming_the_attribute() {
         err.contains("valueReference") && err.contains("\"x\""),
         "{err}"
     );
+}
+
+#[test]
+fn the_string_parameter_is_written_as_each_version_wants() {
+    let xml = model_description_xml();
+    let row = xml
+        .find(r#"name="body.profile""#)
+        .expect("body.profile is declared");
+    let element = &xml[row..row + xml[row..].find("</ScalarVariable>").unwrap()];
+    assert!(element.contains(r#"<String start=""/>"#), "{element}");
+    let xml3 = model_description3_xml();
+    let row = xml3
+        .find(r#"<String name="body.profile""#)
+        .expect("FMI 3 declares it");
+    let element = &xml3[row..row + xml3[row..].find("</String>").unwrap()];
+    // FMI 3.0 gives a String's start as a child element, never as an attribute.
+    assert!(element.contains(r#"<Start value=""/>"#), "{element}");
+    assert!(!element.contains(" start="), "{element}");
 }
