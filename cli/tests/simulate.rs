@@ -428,3 +428,44 @@ fn csv_equals_a_direct_swimmer_run_with_the_same_schedule_bit_for_bit() {
         }
     }
 }
+
+#[test]
+fn a_config_selects_a_body_profile_by_name_or_by_a_path_beside_it() {
+    use eelswimmer::model::profile::BodyProfile;
+    let dir = scratch("profile");
+    let by_name = dir.join("anguilliform.toml");
+    std::fs::write(&by_name, "[body]\nprofile = \"anguilliform\"\n").unwrap();
+    let text = stdout(&run_ok(&[
+        "simulate",
+        "--quiet",
+        "--stop",
+        "4",
+        "--config",
+        by_name.to_str().unwrap(),
+    ]));
+    let mut params = Params::default();
+    let table = include_str!("../../profiles/anguilliform.csv");
+    params.body.profile = Some(BodyProfile::parse("anguilliform", table).unwrap());
+    let mut swimmer = Swimmer::new(params, GaitInputs::default()).unwrap();
+    for k in 1..=400 {
+        swimmer.advance_to(k as f64 * 0.01).unwrap();
+    }
+    let speed = printed_number(&text, "mean speed");
+    let expected = swimmer.last_cycle().unwrap().mean_speed;
+    assert_eq!(format!("{speed:.6}"), format!("{expected:.6}"), "{text}");
+    // A relative path is taken from the config file's folder; its errors name file and line.
+    std::fs::write(
+        dir.join("bad.csv"),
+        "s,half_width,half_height\n0,0,0\n1.5,0.1,0.1\n",
+    )
+    .unwrap();
+    let by_path = dir.join("by_path.toml");
+    std::fs::write(&by_path, "[body]\nprofile = \"bad.csv\"\n").unwrap();
+    let out = eel(&["simulate", "--quiet", "--config", by_path.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let message = stderr(&out);
+    assert!(
+        message.contains("bad.csv, line 3: s = 1.5 lies outside [0, 1]"),
+        "{message}"
+    );
+}

@@ -36,7 +36,8 @@ def test_archive_layout_uses_fmi3_platform_names_and_carries_the_icon(fmu3_path)
     with zipfile.ZipFile(fmu3_path) as z:
         names = z.namelist()
         assert names == ["modelDescription.xml", "binaries/x86_64-linux/EelSwimmer.so",
-                         "documentation/index.html", "terminalsAndIcons/icon.png"]
+                         "documentation/index.html", "terminalsAndIcons/icon.png",
+                         "resources/profiles/anguilliform.csv", "resources/profiles/paper_default.csv"]
         assert z.read("terminalsAndIcons/icon.png")[:8] == b"\x89PNG\r\n\x1a\n"
 
 
