@@ -14,6 +14,7 @@ use std::path::Path;
 use eel_design::calibrate::{CalibrationSettings, Coefficient, Observations, SwimPoint, calibrate};
 use eelswimmer::Params;
 use eelswimmer::model::params::{BodyParams, HydroParams};
+use eelswimmer::model::profile::BodyProfile;
 use eelswimmer::model::{GaitInputs, GaitLaw, StabilityCriterion, Swimmer};
 use plotters::prelude::*;
 
@@ -337,14 +338,21 @@ fn carling_rows(default: &HydroParams, calibrated: &HydroParams, log: &mut Strin
             calibrated: format!("{:.3} ({})", c.speed, pct(c.speed, 0.77)),
         });
         if nu == 1.4e-4 {
+            // Their body: the shipped `anguilliform` profile (profiles/README.md).
+            let d = swim(&anguilliform(params(default, 1.0, nu)), gait);
+            let c = swim(&anguilliform(params(calibrated, 1.0, nu)), gait);
             rows.push(Row {
                 source: "Kern & Koumoutsakos 2006 (3-D Navier-Stokes)",
-                compared: "speed per cycle U/(fL), Carling-like gait at their Re_LT = 7.1e3".into(),
+                compared: "speed per cycle U/(fL), Carling's gait on their body (profile \
+                           anguilliform) at their Re_LT = 7.1e3"
+                    .into(),
                 published: "0.26 to 0.5 L per cycle (Q, over their optimised and reference gaits)"
                     .into(),
                 ours: format!("{:.3} ({})", d.speed, within(d.speed, 0.26, 0.5)),
                 calibrated: format!("{:.3} ({})", c.speed, within(c.speed, 0.26, 0.5)),
             });
+        }
+        if nu == 1.4e-4 {
             rows.push(Row {
                 source: "Carling 1998, derived",
                 compared: "St = f A_pp / U, same run".into(),
@@ -355,6 +363,14 @@ fn carling_rows(default: &HydroParams, calibrated: &HydroParams, log: &mut Strin
         }
     }
     rows
+}
+
+/// `p` on the body of Kern & Koumoutsakos 2006, the shipped `anguilliform` table.
+fn anguilliform(mut p: Params) -> Params {
+    let table = BodyProfile::read(Path::new("profiles/anguilliform.csv"))
+        .unwrap_or_else(|e| panic!("profiles/anguilliform.csv: {e}"));
+    p.body.profile = Some(table);
+    p
 }
 
 fn within(v: f64, lo: f64, hi: f64) -> String {
