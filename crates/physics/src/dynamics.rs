@@ -7,7 +7,7 @@
 //! basis R0, so no cell is rotated into the world; only the solution is.
 use std::f64::consts::TAU;
 
-use super::fluid::{self, Resistance};
+use super::fluid::{self, Friction, Resistance};
 use super::gait::{self, GaitJets, N_FILTERS};
 use super::geometry::Geometry;
 use super::kinematics::{CellKinematics, HeadState, PointKinematics, Shape, body_kinematics};
@@ -131,6 +131,8 @@ impl<T: Real> Workspace<T> {
 pub struct Dynamics<T: Real = f64> {
     pub geom: Geometry,
     pub resistance: Resistance,
+    /// The friction law resolved over the cells (fixed parameters only).
+    friction: Friction,
     pub law: GaitLaw,
     pub time_constant: f64,
     /// g, m/s^2.
@@ -260,10 +262,12 @@ impl<T: Real> Dynamics<T> {
             &params.hydro,
             params.solver.cells,
         );
+        let resistance = Resistance::new(&params.fluid, &params.hydro);
         Dynamics {
             work: Workspace::with_cells(geom.cells),
             tail_shape: Shape::with_cells(geom.cells),
-            resistance: Resistance::new(&params.fluid, &params.hydro),
+            friction: Friction::new(&resistance, &geom),
+            resistance,
             law: params.gait.law,
             time_constant: params.gait.time_constant,
             gravity: params.fluid.gravity,
@@ -453,7 +457,9 @@ impl<T: Real> Dynamics<T> {
             let (t1, t2, t3) = (r.c[0], r.c[1], r.c[2]);
             let reactive =
                 fluid::reactive_loads(ma2, ma3, ia, k.v, k.spin, r.tr_mul_vec(water.current_rate));
-            let viscous = self.resistance.cell_viscous_force(g, i, k.v);
+            let viscous = self
+                .resistance
+                .cell_viscous_force(&self.friction, g, i, k.v);
             // The Froude-Krylov force of an accelerating current (spec-3d section 5).
             let fluid_force =
                 r.mul_vec(reactive.force + viscous) + water.current_rate * g.displaced[i];

@@ -66,45 +66,23 @@ impl Resistance {
         }
     }
 
-    /// The friction law's \int_cell C_f dX |v1| (m^2/s... in units of m times m/s), such that the
-    /// mean lineic friction over the cell is -(1/2) rho P (this / h) v1 (spec section 5).
-    ///
-    /// Written as powers of |v1| that vanish with it (|v1|^(1/2) laminar,
-    /// |v1|^(4/5) turbulent, and the transition point Re_tr nu / |v1| folded in),
-    /// so that the force and its derivative are finite at v1 = 0.
-    #[inline]
-    fn cell_friction_factor<T: Real>(&self, geom: &Geometry, cell: usize, speed: T) -> T {
-        if speed.re() <= 0.0 {
-            return T::zero();
-        }
-        let (xa, xb) = (cell as f64 * geom.h, (cell + 1) as f64 * geom.h);
-        let x_tr = self.re_transition * self.nu / speed.re();
-        let (sa, sb) = (geom.sqrt_node[cell], geom.sqrt_node[cell + 1]);
-        let (pa, pb) = (geom.pow45_node[cell], geom.pow45_node[cell + 1]);
-        let laminar = self.cf_laminar * self.nu.sqrt() * 2.0;
-        let turbulent = self.cf_turbulent * libm::pow(self.nu, 0.2) * 1.25;
-        if x_tr >= xb {
-            speed.sqrt() * (laminar * (sb - sa))
-        } else if x_tr <= xa {
-            speed.powf(0.8) * (turbulent * (pb - pa))
-        } else {
-            // sqrt(x_tr |v|) = sqrt(Re_tr nu) and (x_tr |v|)^(4/5) = (Re_tr nu)^(4/5).
-            let re_nu = self.re_transition * self.nu;
-            (-(speed.sqrt() * sa) + re_nu.sqrt()) * laminar
-                + (speed.powf(0.8) * pb - libm::pow(re_nu, 0.8)) * turbulent
-        }
-    }
-
     /// Viscous lineic force on a cell in its section frame: the cross-flow drag
     /// f_vt along t2 and t3 and the axial friction f_vl along t1 (spec-3d section 5),
-    /// for the velocity v relative to the water, N/m.
+    /// for the velocity v relative to the water, N/m; `friction` is the friction law
+    /// resolved for this swimmer's cells ([`Friction::new`]).
     #[inline]
-    pub fn cell_viscous_force<T: Real>(&self, geom: &Geometry, cell: usize, v: Vec3<T>) -> Vec3<T> {
+    pub fn cell_viscous_force<T: Real>(
+        &self,
+        friction: &Friction,
+        geom: &Geometry,
+        cell: usize,
+        v: Vec3<T>,
+    ) -> Vec3<T> {
         let drag = -0.5 * self.rho * self.cd2;
-        let friction = self.cell_friction_factor(geom, cell, v.x.abs())
-            * (-0.5 * self.rho * geom.perimeter[cell] / geom.h);
+        let c = &friction.cells[cell];
+        let axial = friction.cell_factor(c, v.x.abs()) * c.lineic;
         Vec3::new(
-            friction * v.x,
+            axial * v.x,
             v.y.abs() * v.y * (drag * geom.height[cell]),
             v.z.abs() * v.z * (drag * geom.width[cell]),
         )
@@ -125,6 +103,99 @@ impl Resistance {
             })
             .sum();
         friction + 0.5 * self.rho * self.cp * geom.nose_area * v * v
+    }
+}
+
+/// The axial friction law of spec section 5 resolved once per swimmer over the cells
+/// of its geometry: every factor that does not depend on the speed (the powers of
+/// nu, of Re_tr nu and of the node abscissae, the perimeter over h) is taken here,
+/// so that an evaluation takes one root or power per cell and nothing else
+/// transcendental. Built from fixed parameters only (no tunable enters it).
+#[derive(Clone, Debug)]
+pub struct Friction {
+    /// Re_tr nu, m^2/s: the transition abscissa times the speed.
+    re_nu: f64,
+    /// sqrt(Re_tr nu) and (Re_tr nu)^(4/5).
+    re_nu_sqrt: f64,
+    re_nu_pow45: f64,
+    /// 2 C_lam sqrt(nu) and (5/4) C_turb nu^(1/5): the laminar and turbulent laws'
+    /// constants once X^(-1/2) and X^(-1/5) are integrated.
+    laminar: f64,
+    turbulent: f64,
+    cells: Vec<FrictionCell>,
+}
+
+/// One cell's share of [`Friction`].
+#[derive(Clone, Copy, Debug)]
+struct FrictionCell {
+    /// The cell's ends X_a = i h and X_b = (i + 1) h, m.
+    xa: f64,
+    xb: f64,
+    /// sqrt(X_a) and X_b^(4/5), for a cell that the transition point splits.
+    sqrt_a: f64,
+    pow45_b: f64,
+    /// The laminar and turbulent laws' constants times their integrals over the
+    /// whole cell: 2 C_lam sqrt(nu) (sqrt(X_b) - sqrt(X_a)) and
+    /// (5/4) C_turb nu^(1/5) (X_b^(4/5) - X_a^(4/5)).
+    laminar: f64,
+    turbulent: f64,
+    /// -(1/2) rho P / h: from the cell integral to the mean lineic force, kg/m^3 m / m.
+    lineic: f64,
+}
+
+impl Friction {
+    pub fn new(resistance: &Resistance, geom: &Geometry) -> Self {
+        let r = resistance;
+        let re_nu = r.re_transition * r.nu;
+        let laminar = r.cf_laminar * r.nu.sqrt() * 2.0;
+        let turbulent = r.cf_turbulent * libm::pow(r.nu, 0.2) * 1.25;
+        let cells = (0..geom.cells)
+            .map(|i| {
+                let (sa, sb) = (geom.sqrt_node[i], geom.sqrt_node[i + 1]);
+                let (pa, pb) = (geom.pow45_node[i], geom.pow45_node[i + 1]);
+                FrictionCell {
+                    xa: i as f64 * geom.h,
+                    xb: (i + 1) as f64 * geom.h,
+                    sqrt_a: sa,
+                    pow45_b: pb,
+                    laminar: laminar * (sb - sa),
+                    turbulent: turbulent * (pb - pa),
+                    lineic: -0.5 * r.rho * geom.perimeter[i] / geom.h,
+                }
+            })
+            .collect();
+        Friction {
+            re_nu,
+            re_nu_sqrt: re_nu.sqrt(),
+            re_nu_pow45: libm::pow(re_nu, 0.8),
+            laminar,
+            turbulent,
+            cells,
+        }
+    }
+
+    /// The friction law's integral of C_f over the cell times |v1| (m^2/s), such that
+    /// the mean lineic friction over the cell is -(1/2) rho P (this / h) v1 (spec
+    /// section 5).
+    ///
+    /// Written as powers of |v1| that vanish with it (|v1|^(1/2) laminar,
+    /// |v1|^(4/5) turbulent, and the transition point Re_tr nu / |v1| folded in),
+    /// so that the force and its derivative are finite at v1 = 0.
+    #[inline]
+    fn cell_factor<T: Real>(&self, c: &FrictionCell, speed: T) -> T {
+        if speed.re() <= 0.0 {
+            return T::zero();
+        }
+        let x_tr = self.re_nu / speed.re();
+        if x_tr >= c.xb {
+            speed.sqrt() * c.laminar
+        } else if x_tr <= c.xa {
+            speed.powf(0.8) * c.turbulent
+        } else {
+            // sqrt(x_tr |v|) = sqrt(Re_tr nu) and (x_tr |v|)^(4/5) = (Re_tr nu)^(4/5).
+            (-(speed.sqrt() * c.sqrt_a) + self.re_nu_sqrt) * self.laminar
+                + (speed.powf(0.8) * c.pow45_b - self.re_nu_pow45) * self.turbulent
+        }
     }
 }
 
