@@ -185,8 +185,29 @@ fn series_coefficients_at<T: Real, const TERMS: usize>(s: T) -> [T; 5] {
     [f0, f1, f2, f1p, f2p]
 }
 
-/// (f0, f1, f2, f1', f2') of [`SERIES`], from the series or the closed forms.
+/// (f0, f1) alone, the rotation's coefficients: the same values as
+/// [`rodrigues_coefficients`] gives (the same operations), without f2 and the slopes.
 #[inline]
+fn rotation_coefficients<T: Real>(s: T) -> (T, T) {
+    if s.re() < SHORT_SERIES_LIMIT {
+        return (
+            series::<T, 5>(s, &SERIES[0]).0,
+            series::<T, 5>(s, &SERIES[1]).0,
+        );
+    }
+    if s.re() < SERIES_LIMIT {
+        return (
+            series::<T, 10>(s, &SERIES[0]).0,
+            series::<T, 10>(s, &SERIES[1]).0,
+        );
+    }
+    let a = s.sqrt();
+    let (sin, cos) = a.sin_cos();
+    (sin / a, (-cos + 1.0) / s)
+}
+
+/// (f0, f1, f2, f1', f2') of [`SERIES`], from the series or the closed forms.
+#[inline(always)]
 fn rodrigues_coefficients<T: Real>(s: T) -> [T; 5] {
     if s.re() < SHORT_SERIES_LIMIT {
         return series_coefficients_at::<T, 5>(s);
@@ -247,7 +268,7 @@ impl<T: Real> HalfTurn<T> {
     /// exp(hat(theta)) for theta = (0, b, c).
     fn rotation(b: T, c: T) -> Mat3<T> {
         let s = b * b + c * c;
-        let [f0, f1, ..] = rodrigues_coefficients(s);
+        let (f0, f1) = rotation_coefficients(s);
         Self::rotation_from(b, c, s, f0, f1)
     }
 
