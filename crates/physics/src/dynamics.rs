@@ -286,9 +286,11 @@ impl<T: Real> Dynamics<T> {
         )
     }
 
-    fn gait_jets(&self, y: &State<T>, targets: &[T; N_FILTERS]) -> GaitJets<T> {
-        let values: [T; N_FILTERS] = std::array::from_fn(|k| y[state::FILTER + k]);
-        let rates: [T; N_FILTERS] = std::array::from_fn(|k| y[state::FILTER_RATE + k]);
+    /// The gait's jets at state y, over any scalar (the dual dynamics also takes
+    /// plain shapes: see [`Self::evaluate_on_shape`]).
+    fn gait_jets<S: Real>(&self, y: &State<S>, targets: &[S; N_FILTERS]) -> GaitJets<S> {
+        let values: [S; N_FILTERS] = std::array::from_fn(|k| y[state::FILTER + k]);
+        let rates: [S; N_FILTERS] = std::array::from_fn(|k| y[state::FILTER_RATE + k]);
         GaitJets::new(
             self.law,
             self.geom.length,
@@ -300,8 +302,14 @@ impl<T: Real> Dynamics<T> {
         )
     }
 
-    /// K and the head-frame shape at state y (spec-3d sections 3, 4), into `shape`.
-    fn integrate_shape(&self, y: &State<T>, targets: &[T; N_FILTERS], shape: &mut Shape<T>) {
+    /// K and the head-frame shape at state y (spec-3d sections 3, 4), into `shape`,
+    /// over any scalar. The shape depends on the phase, the filters and the inputs only.
+    pub fn integrate_shape<S: Real>(
+        &self,
+        y: &State<S>,
+        targets: &[S; N_FILTERS],
+        shape: &mut Shape<S>,
+    ) {
         let gait = self.gait_jets(y, targets);
         gait.strain_along(self.geom.x_mid[0], self.geom.h, &mut shape.strain);
         shape.integrate(&self.geom);
@@ -322,6 +330,12 @@ impl<T: Real> Dynamics<T> {
         let mut shape = std::mem::replace(&mut self.work.shape, Shape::with_cells(0));
         self.integrate_shape(y, targets, &mut shape);
         self.work.shape = shape;
+        self.body_kinematics(y)
+    }
+
+    /// The head-frame kinematics of every node and segment at state y, on the shape
+    /// already in the workspace.
+    fn body_kinematics(&mut self, y: &State<T>) -> HeadState<T> {
         let head = Self::head_state(y);
         let current = Self::water(&head, y).current;
         let w = &mut self.work;
@@ -349,6 +363,36 @@ impl<T: Real> Dynamics<T> {
         dy: &mut State<T>,
     ) -> Evaluation<T> {
         let head = self.kinematics(y, targets);
+        self.evaluate_kinematics(y, targets, &head, dy)
+    }
+
+    /// [`Self::evaluate`] on the shape `shape`, which must be the shape at state y
+    /// ([`Self::integrate_shape`]), given over f64 and taken as constant: the tangent
+    /// of a seed that moves neither the phase, nor a filter, nor an input (the
+    /// shape's only arguments) needs no dual arithmetic in the shape, which is about
+    /// half the cost of a dual evaluation.
+    pub fn evaluate_on_shape(
+        &mut self,
+        y: &State<T>,
+        targets: &[T; N_FILTERS],
+        shape: &Shape<f64>,
+        dy: &mut State<T>,
+    ) -> Evaluation<T> {
+        self.work.shape.set_constant(shape);
+        let head = self.body_kinematics(y);
+        self.evaluate_kinematics(y, targets, &head, dy)
+    }
+
+    /// The loads, the balance and the state derivative from the kinematics in the
+    /// workspace.
+    fn evaluate_kinematics(
+        &mut self,
+        y: &State<T>,
+        targets: &[T; N_FILTERS],
+        head: &HeadState<T>,
+        dy: &mut State<T>,
+    ) -> Evaluation<T> {
+        let head = *head;
         let water = Self::water(&head, y);
         let tail = self.tail_load(&water);
         let nose = self.nose(&head, &water);

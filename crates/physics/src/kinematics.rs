@@ -17,6 +17,7 @@
 //! `dynamics` turns the head's accelerations back into the world.
 use super::gait::Strain;
 use super::geometry::Geometry;
+use super::jet::Jet;
 use super::math::{Mat3, Quat, Real, Vec3};
 
 /// The body's shape in the head frame, from the strain at the cell midpoints.
@@ -55,6 +56,30 @@ impl<T: Real> Shape<T> {
             mid_spin_rate: vec![zero; cells],
             half_turn_rate: vec![zero; cells],
         }
+    }
+
+    /// The plain shape `plain` as constants of this scalar (zero derivative part).
+    pub fn set_constant(&mut self, plain: &Shape<f64>) {
+        fn lift<A, B: Copy>(to: &mut [A], from: &[B], f: impl Fn(B) -> A) {
+            for (a, &b) in to.iter_mut().zip(from) {
+                *a = f(b);
+            }
+        }
+        let jet = |j: Jet<f64>| Jet::new(T::cst(j.v), T::cst(j.d), T::cst(j.dd));
+        let vec = |v: Vec3<f64>| Vec3::cst(v.x, v.y, v.z);
+        let mat = |m: Mat3<f64>| Mat3::from_columns(vec(m.c[0]), vec(m.c[1]), vec(m.c[2]));
+        lift(&mut self.strain, &plain.strain, |k| Strain {
+            k2: jet(k.k2),
+            k3: jet(k.k3),
+        });
+        lift(&mut self.node_frame, &plain.node_frame, mat);
+        lift(&mut self.xi, &plain.xi, vec);
+        lift(&mut self.xi_rate, &plain.xi_rate, vec);
+        lift(&mut self.xi_acc, &plain.xi_acc, vec);
+        lift(&mut self.mid_frame, &plain.mid_frame, mat);
+        lift(&mut self.mid_spin, &plain.mid_spin, vec);
+        lift(&mut self.mid_spin_rate, &plain.mid_spin_rate, vec);
+        lift(&mut self.half_turn_rate, &plain.half_turn_rate, vec);
     }
 
     /// Frames, spins and xi along the body (spec-3d section 4), from the strain
@@ -453,7 +478,6 @@ pub fn body_kinematics<T: Real>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::jet::Jet;
     use crate::params::{BodyParams, FluidParams, HydroParams};
 
     #[test]

@@ -17,6 +17,7 @@ use crate::attitude::Attitude;
 use crate::cycle::{Crossing, SAMPLES_PER_CYCLE};
 use crate::dynamics::{Dynamics, Evaluation};
 use crate::gait::N_FILTERS;
+use crate::kinematics::Shape;
 use crate::math::Real;
 use crate::params::Params;
 
@@ -33,6 +34,15 @@ pub fn sample_index(phase: f64) -> i64 {
 pub struct Tangent {
     params: Params,
     dynamics: Dynamics<Dual64>,
+    /// The plain shape, for seeds that leave it unchanged.
+    shape: Shape<f64>,
+}
+
+/// Whether a seed moves the shape: it depends on the phase, the filters (values and
+/// rates) and the inputs only (`Dynamics::integrate_shape`).
+fn moves_shape(seed_y: &State, seed_u: &[f64; N_FILTERS]) -> bool {
+    let shape_states = &seed_y[state::PHASE..state::FILTER_RATE + N_FILTERS];
+    shape_states.iter().chain(seed_u).any(|&s| s != 0.0)
 }
 
 /// The tangent of one evaluation: d(dy/dt) and d(evaluation) along a seed.
@@ -43,9 +53,11 @@ pub struct TangentEvaluation {
 
 impl Tangent {
     pub fn new(params: &Params) -> Self {
+        let dynamics = Dynamics::new(params);
         Tangent {
             params: params.clone(),
-            dynamics: Dynamics::new(params),
+            shape: Shape::with_cells(dynamics.geom.cells),
+            dynamics,
         }
     }
 
@@ -55,7 +67,9 @@ impl Tangent {
     }
 
     /// One dual evaluation at (y, u) seeded with (dy, du): the exact directional
-    /// derivative of the right-hand side and of the loads and powers.
+    /// derivative of the right-hand side and of the loads and powers. A seed that
+    /// moves neither the phase, nor a filter, nor an input leaves the shape as it is:
+    /// the shape is then computed over f64 and taken as constant.
     pub fn directional(
         &mut self,
         y: &State,
@@ -66,7 +80,13 @@ impl Tangent {
         let yd: State<Dual64> = std::array::from_fn(|i| Dual64::new(y[i], seed_y[i]));
         let ud: [Dual64; N_FILTERS] = std::array::from_fn(|i| Dual64::new(u[i], seed_u[i]));
         let mut dyd = [Dual64::cst(0.0); state::LEN];
-        let e = self.dynamics.evaluate(&yd, &ud, &mut dyd);
+        let e = if moves_shape(seed_y, seed_u) {
+            self.dynamics.evaluate(&yd, &ud, &mut dyd)
+        } else {
+            self.dynamics.integrate_shape(y, u, &mut self.shape);
+            self.dynamics
+                .evaluate_on_shape(&yd, &ud, &self.shape, &mut dyd)
+        };
         let v3 = |v: crate::math::Vec3<Dual64>| crate::math::Vec3::new(v.x.eps, v.y.eps, v.z.eps);
         TangentEvaluation {
             derivative: std::array::from_fn(|i| dyd[i].eps),
@@ -165,5 +185,57 @@ impl Swimmer {
         self.tracker
             .record(&crossing, tail, |v| resistance.towed_drag(geom, v));
         self.complete_step();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::GaitInputs;
+
+    /// A seed on the head's states only takes the shape over f64; its derivative is
+    /// that of the whole dual evaluation to rounding (the dual shape's values differ
+    /// from the plain ones by num-dual's division, a times 1/b).
+    #[test]
+    fn a_seed_that_leaves_the_shape_gives_the_whole_dual_evaluations_derivative() {
+        let params = Params::default();
+        let inputs = GaitInputs {
+            pitch_amplitude: 0.08,
+            pitch_phase: 1.0,
+            current_x: 0.1,
+            ..GaitInputs::default()
+        };
+        let mut swimmer = Swimmer::new(params.clone(), inputs).unwrap();
+        swimmer.advance_to(1.7).unwrap();
+        let (y, u) = (*swimmer.state(), inputs.to_array());
+        let mut seed = [0.0; state::LEN];
+        for (k, i) in (state::POSITION..state::PHASE)
+            .chain(state::ENERGY_FLUID..state::LEN)
+            .enumerate()
+        {
+            seed[i] = 0.3 + 0.1 * k as f64;
+        }
+        assert!(!moves_shape(&seed, &[0.0; N_FILTERS]));
+        let lean = Tangent::new(&params).directional(&y, &u, &seed, &[0.0; N_FILTERS]);
+        let mut whole = Dynamics::<Dual64>::new(&params);
+        let yd: State<Dual64> = std::array::from_fn(|i| Dual64::new(y[i], seed[i]));
+        let ud: [Dual64; N_FILTERS] = std::array::from_fn(|i| Dual64::cst(u[i]));
+        let mut dyd = [Dual64::cst(0.0); state::LEN];
+        let e = whole.evaluate(&yd, &ud, &mut dyd);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-11 * b.abs().max(1e-6);
+        for i in 0..state::LEN {
+            assert!(
+                close(lean.derivative[i], dyd[i].eps),
+                "state {i}: {} vs {}",
+                lean.derivative[i],
+                dyd[i].eps
+            );
+        }
+        assert!(close(
+            lean.evaluation.power_actuation,
+            e.power_actuation.eps
+        ));
+        assert!(close(lean.evaluation.power_fluid, e.power_fluid.eps));
+        assert!(lean.derivative.iter().any(|d| *d != 0.0));
     }
 }
