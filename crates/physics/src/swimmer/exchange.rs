@@ -223,13 +223,8 @@ mod tests {
         let mut dyd = [Dual64::cst(0.0); state::LEN];
         let e = whole.evaluate(&yd, &ud, &mut dyd);
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-11 * b.abs().max(1e-6);
-        for i in 0..state::LEN {
-            assert!(
-                close(lean.derivative[i], dyd[i].eps),
-                "state {i}: {} vs {}",
-                lean.derivative[i],
-                dyd[i].eps
-            );
+        for (i, (a, b)) in lean.derivative.iter().zip(&dyd).enumerate() {
+            assert!(close(*a, b.eps), "state {i}: {a} vs {}", b.eps);
         }
         assert!(close(
             lean.evaluation.power_actuation,
