@@ -84,18 +84,8 @@ pub struct Workspace<T: Real = f64> {
     pub shape: Shape<T>,
     pub cells: Vec<CellKinematics<T>>,
     pub nodes: Vec<PointKinematics<T>>,
-    /// Lineic fluid force and couple: before the solve their q''-independent
-    /// parts, after it the whole loads, N/m and N m/m.
-    fluid_force: Vec<Vec3<T>>,
-    fluid_couple: Vec<Vec3<T>>,
-    /// Gravity and buoyancy, and the ballast's couple, N/m and N m/m.
-    body_force: Vec<Vec3<T>>,
-    body_couple: Vec<Vec3<T>>,
-    /// R J R^T w of each segment, N m s/m.
-    spin_momentum: Vec<Vec3<T>>,
-    /// r'' at the midpoints, m/s^2, and the segments' dw/dt, rad/s^2.
-    pub acceleration: Vec<Vec3<T>>,
-    pub spin_acceleration: Vec<Vec3<T>>,
+    /// Each segment's loads, from the assembly to the net loads.
+    loads: Vec<CellLoads<T>>,
     /// mu r'' - f and d(R J R^T w)/dt - c per cell, N/m and N m/m.
     net_load: Vec<Vec3<T>>,
     spin_load: Vec<Vec3<T>>,
@@ -111,18 +101,70 @@ impl<T: Real> Workspace<T> {
             shape: Shape::with_cells(n),
             cells: vec![CellKinematics::default(); n],
             nodes: vec![PointKinematics::default(); n + 1],
-            fluid_force: vec![z; n],
-            fluid_couple: vec![z; n],
-            body_force: vec![z; n],
-            body_couple: vec![z; n],
-            spin_momentum: vec![z; n],
-            acceleration: vec![z; n],
-            spin_acceleration: vec![z; n],
+            loads: vec![CellLoads::default(); n],
             net_load: vec![z; n],
             spin_load: vec![z; n],
             internal_force: vec![z; n + 1],
             internal_moment: vec![z; n + 1],
         }
+    }
+}
+
+/// One segment's loads, head-frame components.
+#[derive(Clone, Copy, Debug)]
+struct CellLoads<T: Real> {
+    /// Lineic fluid force and couple: before the solve their q''-independent
+    /// parts, after it the whole loads, N/m and N m/m.
+    fluid_force: Vec3<T>,
+    fluid_couple: Vec3<T>,
+    /// Gravity and buoyancy, and the ballast's couple, N/m and N m/m.
+    body_force: Vec3<T>,
+    body_couple: Vec3<T>,
+    /// R J R^T w, N m s/m.
+    spin_momentum: Vec3<T>,
+}
+
+impl<T: Real> Default for CellLoads<T> {
+    fn default() -> Self {
+        let z = Vec3::zero();
+        CellLoads {
+            fluid_force: z,
+            fluid_couple: z,
+            body_force: z,
+            body_couple: z,
+            spin_momentum: z,
+        }
+    }
+}
+
+/// A segment's constants in the balance (spec-3d sections 2, 6), gathered once
+/// from [`Geometry`] so that the loops over the cells read one record per cell.
+#[derive(Clone, Copy, Debug)]
+struct Section {
+    /// mu, kg/m.
+    mu: f64,
+    /// m_a2, m_a3, kg/m, and I_a, kg m.
+    ma2: f64,
+    ma3: f64,
+    ia: f64,
+    /// J, kg m.
+    j: [f64; 3],
+    /// rho pi a b, kg/m.
+    displaced: f64,
+}
+
+impl Section {
+    fn all(g: &Geometry) -> Vec<Section> {
+        (0..g.cells)
+            .map(|i| Section {
+                mu: g.mu[i],
+                ma2: g.ma2[i],
+                ma3: g.ma3[i],
+                ia: g.ia[i],
+                j: g.j[i],
+                displaced: g.displaced[i],
+            })
+            .collect()
     }
 }
 
@@ -133,6 +175,8 @@ pub struct Dynamics<T: Real = f64> {
     pub resistance: Resistance,
     /// The friction law resolved over the cells (fixed parameters only).
     friction: Friction,
+    /// The constants of every segment, from `geom`.
+    sections: Vec<Section>,
     pub law: GaitLaw,
     pub time_constant: f64,
     /// g, m/s^2.
@@ -267,6 +311,7 @@ impl<T: Real> Dynamics<T> {
             work: Workspace::with_cells(geom.cells),
             tail_shape: Shape::with_cells(geom.cells),
             friction: Friction::new(&resistance, &geom),
+            sections: Section::all(&geom),
             resistance,
             law: params.gait.law,
             time_constant: params.gait.time_constant,
@@ -494,9 +539,10 @@ impl<T: Real> Dynamics<T> {
         let weight = self.gravity;
         let (mut lin, mut cross_block, mut ang) = (Sym3::zero(), [Vec3::zero(); 3], Sym3::zero());
         let (mut b_lin, mut b_ang) = (Vec3::zero(), Vec3::zero());
-        for i in 0..g.cells {
-            let k = self.work.cells[i];
-            let (mu, ma2, ma3, ia, j) = (g.mu[i], g.ma2[i], g.ma3[i], g.ia[i], g.j[i]);
+        let w = &mut self.work;
+        let cells = w.cells.iter().zip(&self.sections).zip(&mut w.loads);
+        for (i, ((k, c), out)) in cells.enumerate() {
+            let (mu, ma2, ma3, ia, j) = (c.mu, c.ma2, c.ma3, c.ia, c.j);
             let r = &k.frame;
             let (t1, t2, t3) = (r.c[0], r.c[1], r.c[2]);
             let reactive =
@@ -506,18 +552,19 @@ impl<T: Real> Dynamics<T> {
                 .cell_viscous_force(&self.friction, g, i, k.v);
             // The Froude-Krylov force of an accelerating current (spec-3d section 5).
             let fluid_force =
-                r.mul_vec(reactive.force + viscous) + water.current_rate * g.displaced[i];
+                r.mul_vec(reactive.force + viscous) + water.current_rate * c.displaced;
             let fluid_couple = r.mul_vec(reactive.couple);
-            let body_force = water.up * ((g.displaced[i] - mu) * weight);
+            let body_force = water.up * ((c.displaced - mu) * weight);
             let body_couple = t3.cross(water.up) * (mu * weight * self.ballast_offset);
             // J w from the section components of w.
             let jw = r.mul_vec(Vec3::new(k.spin.x * j[0], k.spin.y * j[1], k.spin.z * j[2]));
-            let w = &mut self.work;
-            w.fluid_force[i] = fluid_force;
-            w.fluid_couple[i] = fluid_couple;
-            w.body_force[i] = body_force;
-            w.body_couple[i] = body_couple;
-            w.spin_momentum[i] = jw;
+            *out = CellLoads {
+                fluid_force,
+                fluid_couple,
+                body_force,
+                body_couple,
+                spin_momentum: jw,
+            };
 
             let mc = Sym3::identity(mu).plus_outer(t2, ma2).plus_outer(t3, ma3);
             let jeff = Sym3::zero()
@@ -577,35 +624,38 @@ impl<T: Real> Dynamics<T> {
         sys
     }
 
-    /// r'', dw/dt, the whole fluid loads and the net loads of every cell, and the
-    /// powers they make (spec-3d section 8): P_f over the fluid loads relative to the
-    /// water (without the point loads, added by the caller), P_g, and dKE/dt.
+    /// The whole fluid loads and the net loads of every cell from r'' and dw/dt,
+    /// and the powers they make (spec-3d section 8): P_f over the fluid loads
+    /// relative to the water (without the point loads, added by the caller), P_g,
+    /// and dKE/dt.
     fn complete_loads(&mut self, acc: Vec3<T>, ang_acc: Vec3<T>, water: &Water<T>) -> [T; 3] {
-        let g = &self.geom;
         let w = &mut self.work;
         let (mut fluid, mut gravity, mut kinetic) = (T::zero(), T::zero(), T::zero());
-        for i in 0..g.cells {
-            let k = &w.cells[i];
+        let cells = w
+            .cells
+            .iter()
+            .zip(&self.sections)
+            .zip(&mut w.loads)
+            .zip(w.net_load.iter_mut().zip(&mut w.spin_load));
+        for (((k, c), l), (net_load, spin_load)) in cells {
             let r = &k.frame;
             let (t1, t2, t3) = (r.c[0], r.c[1], r.c[2]);
             let a = acc + ang_acc.cross(k.point.d) + k.point.acc_free;
             let dw = ang_acc + k.spin_acc_free;
             let fluid_force =
-                w.fluid_force[i] - t2.scale(t2.dot(a) * g.ma2[i]) - t3.scale(t3.dot(a) * g.ma3[i]);
-            let fluid_couple = w.fluid_couple[i] - t1.scale(t1.dot(dw) * g.ia[i]);
-            let jdw = inertia_times(r, g.j[i], dw);
-            w.net_load[i] = a * g.mu[i] - fluid_force - w.body_force[i];
-            w.spin_load[i] = jdw + k.w.cross(w.spin_momentum[i]) - fluid_couple - w.body_couple[i];
-            w.acceleration[i] = a;
-            w.spin_acceleration[i] = dw;
-            w.fluid_force[i] = fluid_force;
-            w.fluid_couple[i] = fluid_couple;
+                l.fluid_force - t2.scale(t2.dot(a) * c.ma2) - t3.scale(t3.dot(a) * c.ma3);
+            let fluid_couple = l.fluid_couple - t1.scale(t1.dot(dw) * c.ia);
+            let jdw = inertia_times(r, c.j, dw);
+            *net_load = a * c.mu - fluid_force - l.body_force;
+            *spin_load = jdw + k.w.cross(l.spin_momentum) - fluid_couple - l.body_couple;
+            l.fluid_force = fluid_force;
+            l.fluid_couple = fluid_couple;
             let vel = k.point.vel;
             fluid = fluid + fluid_force.dot(vel - water.current) + fluid_couple.dot(k.w);
-            gravity = gravity + w.body_force[i].dot(vel) + w.body_couple[i].dot(k.w);
-            kinetic = kinetic + vel.dot(a) * g.mu[i] + k.w.dot(jdw);
+            gravity = gravity + l.body_force.dot(vel) + l.body_couple.dot(k.w);
+            kinetic = kinetic + vel.dot(a) * c.mu + k.w.dot(jdw);
         }
-        [fluid, gravity, kinetic].map(|p| p * g.h)
+        [fluid, gravity, kinetic].map(|p| p * self.geom.h)
     }
 
     /// P_f = -[integral (f.(r' - U_c) + c.w) + F_rT.(r'(L) - U_c) + (F_rH + F_vH).(r'(0) - U_c)]
