@@ -450,19 +450,25 @@ pub fn body_kinematics<T: Real>(
     cells: &mut [CellKinematics<T>],
     nodes: &mut [PointKinematics<T>],
 ) {
-    for (i, node) in nodes.iter_mut().enumerate() {
-        *node = node_kinematics(head, shape.xi[i], shape.xi_rate[i], shape.xi_acc[i]);
+    let xi = shape.xi.iter().zip(&shape.xi_rate).zip(&shape.xi_acc);
+    for (node, ((&x, &rate), &acc)) in nodes.iter_mut().zip(xi) {
+        *node = node_kinematics(head, x, rate, acc);
     }
     let w0 = head.w0_head;
-    for (i, cell) in cells.iter_mut().enumerate() {
-        let (a, b) = (&nodes[i], &nodes[i + 1]);
+    let segments = shape
+        .mid_frame
+        .iter()
+        .zip(&shape.mid_spin)
+        .zip(&shape.mid_spin_rate)
+        .zip(nodes.windows(2));
+    for (cell, (((&frame, &spin), &spin_rate), ends)) in cells.iter_mut().zip(segments) {
+        let (a, b) = (&ends[0], &ends[1]);
         let point = PointKinematics {
             d: (a.d + b.d) * 0.5,
             vel: (a.vel + b.vel) * 0.5,
             acc_free: (a.acc_free + b.acc_free) * 0.5,
         };
-        let frame = shape.mid_frame[i];
-        let relative_spin = frame.mul_vec(shape.mid_spin[i]);
+        let relative_spin = frame.mul_vec(spin);
         let w = w0 + relative_spin;
         *cell = CellKinematics {
             point,
@@ -470,7 +476,7 @@ pub fn body_kinematics<T: Real>(
             v: frame.tr_mul_vec(point.vel - current),
             spin: frame.tr_mul_vec(w),
             w,
-            spin_acc_free: w0.cross(relative_spin) + frame.mul_vec(shape.mid_spin_rate[i]),
+            spin_acc_free: w0.cross(relative_spin) + frame.mul_vec(spin_rate),
         };
     }
 }

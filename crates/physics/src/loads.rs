@@ -22,15 +22,25 @@ pub fn sweep_from_tail<T: Real>(
 ) {
     let n = geom.cells;
     let h = geom.h;
-    internal_force[n] = -tail_force;
-    internal_moment[n] = Vec3::zero();
-    for i in (0..n).rev() {
-        let (ra, rb) = (nodes[i].d, nodes[i + 1].d);
-        let g = net_load[i];
-        internal_force[i] = internal_force[i + 1] + g * h;
-        internal_moment[i] = internal_moment[i + 1]
-            + (rb - ra).cross(internal_force[i + 1])
-            + ((cells[i].point.d - ra).cross(g) + spin_load[i]) * h;
+    // The wrench at node i + 1, carried from one segment to the next towards the nose.
+    let (mut force, mut moment) = (-tail_force, Vec3::zero());
+    internal_force[n] = force;
+    internal_moment[n] = moment;
+    let segments = nodes
+        .windows(2)
+        .zip(cells)
+        .zip(net_load.iter().zip(spin_load))
+        .zip(
+            internal_force[..n]
+                .iter_mut()
+                .zip(&mut internal_moment[..n]),
+        );
+    for (((ends, cell), (&g, &spin)), (force_out, moment_out)) in segments.rev() {
+        let (ra, rb) = (ends[0].d, ends[1].d);
+        moment = moment + (rb - ra).cross(force) + ((cell.point.d - ra).cross(g) + spin) * h;
+        force = force + g * h;
+        *force_out = force;
+        *moment_out = moment;
     }
 }
 
@@ -42,10 +52,14 @@ pub fn sweep_from_tail<T: Real>(
 /// sum of (C_i + C_i+1) / 2 dkappa_i/dt h.
 pub fn actuation_power<T: Real>(shape: &Shape<T>, moment: &[Vec3<T>]) -> T {
     let mut p = T::zero();
-    for (i, &spin) in shape.half_turn_rate.iter().enumerate() {
-        p = p
-            + moment[i].dot(shape.mid_frame[i].mul_vec(spin))
-            + moment[i + 1].dot(shape.node_frame[i + 1].mul_vec(spin));
+    let segments = shape
+        .half_turn_rate
+        .iter()
+        .zip(&shape.mid_frame)
+        .zip(&shape.node_frame[1..])
+        .zip(moment.windows(2));
+    for (((&spin, mid), node), ends) in segments {
+        p = p + ends[0].dot(mid.mul_vec(spin)) + ends[1].dot(node.mul_vec(spin));
     }
     p
 }
