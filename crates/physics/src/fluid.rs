@@ -228,16 +228,15 @@ pub fn reactive_loads<T: Real>(
     current_rate: Vec3<T>,
 ) -> ReactiveLoads<T> {
     let g = v.cross(spin);
-    let p = Vec3::new(T::zero(), v.y * ma2, v.z * ma3);
-    let rate_part = Vec3::new(
-        T::zero(),
-        (g.y - current_rate.y) * ma2,
-        (g.z - current_rate.z) * ma3,
-    );
+    // p = (0, p2, p3) and the rate part's first component is 0 too.
+    let (p2, p3) = (v.y * ma2, v.z * ma3);
+    let (rate2, rate3) = ((g.y - current_rate.y) * ma2, (g.z - current_rate.z) * ma3);
+    let w_cross_p = spin.cross_transverse(p2, p3);
     let roll = spin.x * ia;
     ReactiveLoads {
-        force: -(rate_part + spin.cross(p)),
-        couple: -(v.cross(p)) - Vec3::new(T::zero(), spin.z * roll, -(spin.y * roll)),
+        force: -Vec3::new(w_cross_p.x, rate2 + w_cross_p.y, rate3 + w_cross_p.z),
+        couple: -(v.cross_transverse(p2, p3))
+            - Vec3::new(T::zero(), spin.z * roll, -(spin.y * roll)),
     }
 }
 

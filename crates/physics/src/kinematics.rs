@@ -111,7 +111,7 @@ impl<T: Real> Shape<T> {
             let (mid, mid_spin, mid_spin_rate) = half.apply(&frame, spin, spin_rate);
             let (rate, acc) = tangent_rates(mid_spin, mid_spin_rate);
             xi = xi + mid.c[0] * h;
-            xi_rate = xi_rate + mid.mul_vec(rate) * h;
+            xi_rate = xi_rate + mid.mul_transverse(rate.y, rate.z) * h;
             xi_acc = xi_acc + mid.mul_vec(acc) * h;
             (frame, spin, spin_rate) = half.apply(&mid, mid_spin, mid_spin_rate);
             *mid_frame = mid;
@@ -141,7 +141,8 @@ impl<T: Real> Shape<T> {
     }
 }
 
-/// In the section frame, d(e1)/dt = Om x e1 and d2(e1)/dt2 = Om x (Om x e1) + dOm/dt x e1.
+/// In the section frame, d(e1)/dt = Om x e1 and d2(e1)/dt2 = Om x (Om x e1) + dOm/dt x e1;
+/// the first has no e1 component.
 #[inline]
 fn tangent_rates<T: Real>(om: Vec3<T>, dom: Vec3<T>) -> (Vec3<T>, Vec3<T>) {
     let rate = Vec3::new(T::zero(), om.z, -om.y);
