@@ -113,8 +113,7 @@ impl<T: Real> Workspace<T> {
 /// One segment's loads, head-frame components.
 #[derive(Clone, Copy, Debug)]
 struct CellLoads<T: Real> {
-    /// Lineic fluid force and couple: before the solve their q''-independent
-    /// parts, after it the whole loads, N/m and N m/m.
+    /// Lineic fluid force and couple without their q''-dependent parts, N/m and N m/m.
     fluid_force: Vec3<T>,
     fluid_couple: Vec3<T>,
     /// Gravity and buoyancy, and the ballast's couple, N/m and N m/m.
@@ -232,6 +231,13 @@ impl<T: Real> Sym3<T> {
     fn identity(k: f64) -> Self {
         let (z, k) = (T::zero(), T::cst(k));
         Sym3([k, z, k, z, z, k])
+    }
+
+    /// k t t^T.
+    #[inline]
+    fn outer(t: Vec3<T>, k: f64) -> Self {
+        let (x, y, z) = (t.x * k, t.y * k, t.z * k);
+        Sym3([x * t.x, y * t.x, y * t.y, z * t.x, z * t.y, z * t.z])
     }
 
     /// self + k t t^T.
@@ -567,8 +573,7 @@ impl<T: Real> Dynamics<T> {
             };
 
             let mc = Sym3::identity(mu).plus_outer(t2, ma2).plus_outer(t3, ma3);
-            let jeff = Sym3::zero()
-                .plus_outer(t1, j[0] + ia)
+            let jeff = Sym3::outer(t1, j[0] + ia)
                 .plus_outer(t2, j[1])
                 .plus_outer(t3, j[2]);
             let d = k.point.d;
@@ -635,7 +640,7 @@ impl<T: Real> Dynamics<T> {
             .cells
             .iter()
             .zip(&self.sections)
-            .zip(&mut w.loads)
+            .zip(&w.loads)
             .zip(w.net_load.iter_mut().zip(&mut w.spin_load));
         for (((k, c), l), (net_load, spin_load)) in cells {
             let r = &k.frame;
@@ -648,8 +653,6 @@ impl<T: Real> Dynamics<T> {
             let jdw = inertia_times(r, c.j, dw);
             *net_load = a * c.mu - fluid_force - l.body_force;
             *spin_load = jdw + k.w.cross(l.spin_momentum) - fluid_couple - l.body_couple;
-            l.fluid_force = fluid_force;
-            l.fluid_couple = fluid_couple;
             let vel = k.point.vel;
             fluid = fluid + fluid_force.dot(vel - water.current) + fluid_couple.dot(k.w);
             gravity = gravity + l.body_force.dot(vel) + l.body_couple.dot(k.w);
