@@ -7,7 +7,9 @@
 //!
 //! Without a communication step (or with 0), the whole span is one `advance_to`
 //! call. `EEL_GAIT=helix` swims the 3-D gait of the speed target instead (yaw and
-//! pitch waves of 0.08 m, the pitch wave a quarter period behind).
+//! pitch waves of 0.08 m, the pitch wave a quarter period behind); `EEL_CELLS=n`
+//! sets N (100 by default). It prints the right-hand sides evaluated, so that the
+//! count divided by them and by N is the cost of one right-hand side per cell.
 use eelswimmer::{GaitInputs, Params, Swimmer};
 use std::hint::black_box;
 
@@ -45,13 +47,21 @@ fn main() {
     };
     let span = arg(1).unwrap_or(20.0);
     let step = arg(2).filter(|&h| h > 0.0);
-    let mut swimmer = Swimmer::new(Params::default(), gait()).expect("valid");
+    let mut params = Params::default();
+    if let Ok(n) = std::env::var("EEL_CELLS") {
+        params.solver.cells = n.parse().expect("EEL_CELLS: a number of cells");
+    }
+    let mut swimmer = Swimmer::new(params, gait()).expect("valid");
     simulate(black_box(&mut swimmer), span, step);
     let o = swimmer.outputs();
+    let integrator = swimmer.integrator();
     println!(
-        "t = {} s, head.x = {:?} m, cycles = {}",
+        "t = {} s, head.x = {:?} m, cycles = {}, right-hand sides = {} ({} steps, {} rejected)",
         swimmer.time(),
         o.head_x,
-        o.cycle_count
+        o.cycle_count,
+        integrator.evaluations,
+        integrator.accepted_steps,
+        integrator.rejected_steps
     );
 }
