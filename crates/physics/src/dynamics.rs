@@ -378,7 +378,7 @@ impl<T: Real> Dynamics<T> {
 
     /// The shape and head-frame kinematics at state y, into the workspace.
     pub fn kinematics(&mut self, y: &State<T>, targets: &[T; N_FILTERS]) -> HeadState<T> {
-        let mut shape = std::mem::replace(&mut self.work.shape, Shape::with_cells(0));
+        let mut shape = std::mem::take(&mut self.work.shape);
         self.integrate_shape(y, targets, &mut shape);
         self.work.shape = shape;
         self.body_kinematics(y)
@@ -397,7 +397,7 @@ impl<T: Real> Dynamics<T> {
     /// World position of the tail tip at state y, m: the shape only, in a buffer of
     /// its own, so that the workspace keeps the last evaluation.
     pub fn tail_position(&mut self, y: &State<T>, targets: &[T; N_FILTERS]) -> Vec3<T> {
-        let mut shape = std::mem::replace(&mut self.tail_shape, Shape::with_cells(0));
+        let mut shape = std::mem::take(&mut self.tail_shape);
         let gait = self.gait_jets(y, targets);
         gait.strain_along(self.geom.x_mid[0], self.geom.h, &mut shape.strain);
         let head = Self::head_state(y);

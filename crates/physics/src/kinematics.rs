@@ -42,6 +42,24 @@ pub struct Shape<T: Real = f64> {
     pub half_turn_rate: Vec<Vec3<T>>,
 }
 
+/// No cells at all, not even the nose's node: a placeholder that allocates nothing,
+/// for a shape taken out of its buffer while it is recomputed.
+impl<T: Real> Default for Shape<T> {
+    fn default() -> Self {
+        Shape {
+            strain: Vec::new(),
+            node_frame: Vec::new(),
+            xi: Vec::new(),
+            xi_rate: Vec::new(),
+            xi_acc: Vec::new(),
+            mid_frame: Vec::new(),
+            mid_spin: Vec::new(),
+            mid_spin_rate: Vec::new(),
+            half_turn_rate: Vec::new(),
+        }
+    }
+}
+
 impl<T: Real> Shape<T> {
     pub fn with_cells(cells: usize) -> Self {
         let zero = Vec3::zero();
