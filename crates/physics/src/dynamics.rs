@@ -192,6 +192,9 @@ struct Water<T: Real> {
     /// U_c and dU_c/dt.
     current: Vec3<T>,
     current_rate: Vec3<T>,
+    /// dU_c/dt is exactly zero (a steady current or none, the usual case): the
+    /// terms it enters are left out rather than computed as zeros in every cell.
+    steady: bool,
     /// e3 (up).
     up: Vec3<T>,
 }
@@ -369,9 +372,11 @@ impl<T: Real> Dynamics<T> {
     fn water(head: &HeadState<T>, y: &State<T>) -> Water<T> {
         let filter =
             |base: usize| Vec3::from_slice(&y[base + gait::CURRENT..base + gait::CURRENT + 3]);
+        let rate = filter(state::FILTER_RATE);
         Water {
             current: head.to_head(filter(state::FILTER)),
-            current_rate: head.to_head(filter(state::FILTER_RATE)),
+            current_rate: head.to_head(rate),
+            steady: rate.is_zero(),
             up: head.frame.row(2),
         }
     }
@@ -551,14 +556,22 @@ impl<T: Real> Dynamics<T> {
             let (mu, ma2, ma3, ia, j) = (c.mu, c.ma2, c.ma3, c.ia, c.j);
             let r = &k.frame;
             let (t1, t2, t3) = (r.c[0], r.c[1], r.c[2]);
-            let reactive =
-                fluid::reactive_loads(ma2, ma3, ia, k.v, k.spin, r.tr_mul_vec(water.current_rate));
+            let section_current_rate = if water.steady {
+                Vec3::zero()
+            } else {
+                r.tr_mul_vec(water.current_rate)
+            };
+            let reactive = fluid::reactive_loads(ma2, ma3, ia, k.v, k.spin, section_current_rate);
             let viscous = self
                 .resistance
                 .cell_viscous_force(&self.friction, g, i, k.v);
+            let local = r.mul_vec(reactive.force + viscous);
             // The Froude-Krylov force of an accelerating current (spec-3d section 5).
-            let fluid_force =
-                r.mul_vec(reactive.force + viscous) + water.current_rate * c.displaced;
+            let fluid_force = if water.steady {
+                local
+            } else {
+                local + water.current_rate * c.displaced
+            };
             let fluid_couple = r.mul_vec(reactive.couple);
             let body_force = water.up * ((c.displaced - mu) * weight);
             let body_couple = t3.cross(water.up) * (mu * weight * self.ballast_offset);

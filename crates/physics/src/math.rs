@@ -42,6 +42,8 @@ pub trait Real:
     /// self^p for self > 0.
     fn powf(self, p: f64) -> Self;
     fn is_finite(self) -> bool;
+    /// Exactly zero, derivative included: a term it multiplies may be left out.
+    fn is_zero(self) -> bool;
 
     #[inline]
     fn zero() -> Self {
@@ -90,6 +92,10 @@ impl Real for f64 {
     fn is_finite(self) -> bool {
         f64::is_finite(self)
     }
+    #[inline]
+    fn is_zero(self) -> bool {
+        self == 0.0
+    }
 }
 
 /// Dual numbers: the arithmetic is num-dual's; the elementary functions apply
@@ -127,6 +133,10 @@ impl Real for Dual64 {
     #[inline]
     fn is_finite(self) -> bool {
         self.re.is_finite() && self.eps.is_finite()
+    }
+    #[inline]
+    fn is_zero(self) -> bool {
+        self.re == 0.0 && self.eps == 0.0
     }
 }
 
@@ -223,6 +233,11 @@ impl<T: Real> Vec3<T> {
 
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
+    }
+
+    /// Exactly zero, derivatives included.
+    pub fn is_zero(self) -> bool {
+        self.x.is_zero() && self.y.is_zero() && self.z.is_zero()
     }
 }
 
