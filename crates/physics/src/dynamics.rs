@@ -7,7 +7,7 @@
 //! basis R0, so no cell is rotated into the world; only the solution is.
 use std::f64::consts::TAU;
 
-use super::fluid::{self, Resistance};
+use super::fluid::{self, Friction, Resistance};
 use super::gait::{self, GaitJets, N_FILTERS};
 use super::geometry::Geometry;
 use super::kinematics::{CellKinematics, HeadState, PointKinematics, Shape, body_kinematics};
@@ -84,18 +84,8 @@ pub struct Workspace<T: Real = f64> {
     pub shape: Shape<T>,
     pub cells: Vec<CellKinematics<T>>,
     pub nodes: Vec<PointKinematics<T>>,
-    /// Lineic fluid force and couple: before the solve their q''-independent
-    /// parts, after it the whole loads, N/m and N m/m.
-    fluid_force: Vec<Vec3<T>>,
-    fluid_couple: Vec<Vec3<T>>,
-    /// Gravity and buoyancy, and the ballast's couple, N/m and N m/m.
-    body_force: Vec<Vec3<T>>,
-    body_couple: Vec<Vec3<T>>,
-    /// R J R^T w of each segment, N m s/m.
-    spin_momentum: Vec<Vec3<T>>,
-    /// r'' at the midpoints, m/s^2, and the segments' dw/dt, rad/s^2.
-    pub acceleration: Vec<Vec3<T>>,
-    pub spin_acceleration: Vec<Vec3<T>>,
+    /// Each segment's loads, from the assembly to the net loads.
+    loads: Vec<CellLoads<T>>,
     /// mu r'' - f and d(R J R^T w)/dt - c per cell, N/m and N m/m.
     net_load: Vec<Vec3<T>>,
     spin_load: Vec<Vec3<T>>,
@@ -111,13 +101,7 @@ impl<T: Real> Workspace<T> {
             shape: Shape::with_cells(n),
             cells: vec![CellKinematics::default(); n],
             nodes: vec![PointKinematics::default(); n + 1],
-            fluid_force: vec![z; n],
-            fluid_couple: vec![z; n],
-            body_force: vec![z; n],
-            body_couple: vec![z; n],
-            spin_momentum: vec![z; n],
-            acceleration: vec![z; n],
-            spin_acceleration: vec![z; n],
+            loads: vec![CellLoads::default(); n],
             net_load: vec![z; n],
             spin_load: vec![z; n],
             internal_force: vec![z; n + 1],
@@ -126,11 +110,72 @@ impl<T: Real> Workspace<T> {
     }
 }
 
+/// One segment's loads, head-frame components.
+#[derive(Clone, Copy, Debug)]
+struct CellLoads<T: Real> {
+    /// Lineic fluid force and couple without their q''-dependent parts, N/m and N m/m.
+    fluid_force: Vec3<T>,
+    fluid_couple: Vec3<T>,
+    /// Gravity and buoyancy, and the ballast's couple, N/m and N m/m.
+    body_force: Vec3<T>,
+    body_couple: Vec3<T>,
+    /// R J R^T w, N m s/m.
+    spin_momentum: Vec3<T>,
+}
+
+impl<T: Real> Default for CellLoads<T> {
+    fn default() -> Self {
+        let z = Vec3::zero();
+        CellLoads {
+            fluid_force: z,
+            fluid_couple: z,
+            body_force: z,
+            body_couple: z,
+            spin_momentum: z,
+        }
+    }
+}
+
+/// A segment's constants in the balance (spec-3d sections 2, 6), gathered once
+/// from [`Geometry`] so that the loops over the cells read one record per cell.
+#[derive(Clone, Copy, Debug)]
+struct Section {
+    /// mu, kg/m.
+    mu: f64,
+    /// m_a2, m_a3, kg/m, and I_a, kg m.
+    ma2: f64,
+    ma3: f64,
+    ia: f64,
+    /// J, kg m.
+    j: [f64; 3],
+    /// rho pi a b, kg/m.
+    displaced: f64,
+}
+
+impl Section {
+    fn all(g: &Geometry) -> Vec<Section> {
+        (0..g.cells)
+            .map(|i| Section {
+                mu: g.mu[i],
+                ma2: g.ma2[i],
+                ma3: g.ma3[i],
+                ia: g.ia[i],
+                j: g.j[i],
+                displaced: g.displaced[i],
+            })
+            .collect()
+    }
+}
+
 /// The physical system: body, fluid and gait law, with its scratch space.
 #[derive(Clone, Debug)]
 pub struct Dynamics<T: Real = f64> {
     pub geom: Geometry,
     pub resistance: Resistance,
+    /// The friction law resolved over the cells (fixed parameters only).
+    friction: Friction,
+    /// The constants of every segment, from `geom`.
+    sections: Vec<Section>,
     pub law: GaitLaw,
     pub time_constant: f64,
     /// g, m/s^2.
@@ -147,6 +192,9 @@ struct Water<T: Real> {
     /// U_c and dU_c/dt.
     current: Vec3<T>,
     current_rate: Vec3<T>,
+    /// dU_c/dt is exactly zero (a steady current or none, the usual case): the
+    /// terms it enters are left out rather than computed as zeros in every cell.
+    steady: bool,
     /// e3 (up).
     up: Vec3<T>,
 }
@@ -186,6 +234,13 @@ impl<T: Real> Sym3<T> {
     fn identity(k: f64) -> Self {
         let (z, k) = (T::zero(), T::cst(k));
         Sym3([k, z, k, z, z, k])
+    }
+
+    /// k t t^T.
+    #[inline]
+    fn outer(t: Vec3<T>, k: f64) -> Self {
+        let (x, y, z) = (t.x * k, t.y * k, t.z * k);
+        Sym3([x * t.x, y * t.x, y * t.y, z * t.x, z * t.y, z * t.z])
     }
 
     /// self + k t t^T.
@@ -260,10 +315,13 @@ impl<T: Real> Dynamics<T> {
             &params.hydro,
             params.solver.cells,
         );
+        let resistance = Resistance::new(&params.fluid, &params.hydro);
         Dynamics {
             work: Workspace::with_cells(geom.cells),
             tail_shape: Shape::with_cells(geom.cells),
-            resistance: Resistance::new(&params.fluid, &params.hydro),
+            friction: Friction::new(&resistance, &geom),
+            sections: Section::all(&geom),
+            resistance,
             law: params.gait.law,
             time_constant: params.gait.time_constant,
             gravity: params.fluid.gravity,
@@ -282,9 +340,11 @@ impl<T: Real> Dynamics<T> {
         )
     }
 
-    fn gait_jets(&self, y: &State<T>, targets: &[T; N_FILTERS]) -> GaitJets<T> {
-        let values: [T; N_FILTERS] = std::array::from_fn(|k| y[state::FILTER + k]);
-        let rates: [T; N_FILTERS] = std::array::from_fn(|k| y[state::FILTER_RATE + k]);
+    /// The gait's jets at state y, over any scalar (the dual dynamics also takes
+    /// plain shapes: see [`Self::evaluate_on_shape`]).
+    fn gait_jets<S: Real>(&self, y: &State<S>, targets: &[S; N_FILTERS]) -> GaitJets<S> {
+        let values: [S; N_FILTERS] = std::array::from_fn(|k| y[state::FILTER + k]);
+        let rates: [S; N_FILTERS] = std::array::from_fn(|k| y[state::FILTER_RATE + k]);
         GaitJets::new(
             self.law,
             self.geom.length,
@@ -296,8 +356,14 @@ impl<T: Real> Dynamics<T> {
         )
     }
 
-    /// K and the head-frame shape at state y (spec-3d sections 3, 4), into `shape`.
-    fn integrate_shape(&self, y: &State<T>, targets: &[T; N_FILTERS], shape: &mut Shape<T>) {
+    /// K and the head-frame shape at state y (spec-3d sections 3, 4), into `shape`,
+    /// over any scalar. The shape depends on the phase, the filters and the inputs only.
+    pub fn integrate_shape<S: Real>(
+        &self,
+        y: &State<S>,
+        targets: &[S; N_FILTERS],
+        shape: &mut Shape<S>,
+    ) {
         let gait = self.gait_jets(y, targets);
         gait.strain_along(self.geom.x_mid[0], self.geom.h, &mut shape.strain);
         shape.integrate(&self.geom);
@@ -306,18 +372,26 @@ impl<T: Real> Dynamics<T> {
     fn water(head: &HeadState<T>, y: &State<T>) -> Water<T> {
         let filter =
             |base: usize| Vec3::from_slice(&y[base + gait::CURRENT..base + gait::CURRENT + 3]);
+        let rate = filter(state::FILTER_RATE);
         Water {
             current: head.to_head(filter(state::FILTER)),
-            current_rate: head.to_head(filter(state::FILTER_RATE)),
+            current_rate: head.to_head(rate),
+            steady: rate.is_zero(),
             up: head.frame.row(2),
         }
     }
 
     /// The shape and head-frame kinematics at state y, into the workspace.
     pub fn kinematics(&mut self, y: &State<T>, targets: &[T; N_FILTERS]) -> HeadState<T> {
-        let mut shape = std::mem::replace(&mut self.work.shape, Shape::with_cells(0));
+        let mut shape = std::mem::take(&mut self.work.shape);
         self.integrate_shape(y, targets, &mut shape);
         self.work.shape = shape;
+        self.body_kinematics(y)
+    }
+
+    /// The head-frame kinematics of every node and segment at state y, on the shape
+    /// already in the workspace.
+    fn body_kinematics(&mut self, y: &State<T>) -> HeadState<T> {
         let head = Self::head_state(y);
         let current = Self::water(&head, y).current;
         let w = &mut self.work;
@@ -328,7 +402,7 @@ impl<T: Real> Dynamics<T> {
     /// World position of the tail tip at state y, m: the shape only, in a buffer of
     /// its own, so that the workspace keeps the last evaluation.
     pub fn tail_position(&mut self, y: &State<T>, targets: &[T; N_FILTERS]) -> Vec3<T> {
-        let mut shape = std::mem::replace(&mut self.tail_shape, Shape::with_cells(0));
+        let mut shape = std::mem::take(&mut self.tail_shape);
         let gait = self.gait_jets(y, targets);
         gait.strain_along(self.geom.x_mid[0], self.geom.h, &mut shape.strain);
         let head = Self::head_state(y);
@@ -345,6 +419,36 @@ impl<T: Real> Dynamics<T> {
         dy: &mut State<T>,
     ) -> Evaluation<T> {
         let head = self.kinematics(y, targets);
+        self.evaluate_kinematics(y, targets, &head, dy)
+    }
+
+    /// [`Self::evaluate`] on the shape `shape`, which must be the shape at state y
+    /// ([`Self::integrate_shape`]), given over f64 and taken as constant: the tangent
+    /// of a seed that moves neither the phase, nor a filter, nor an input (the
+    /// shape's only arguments) needs no dual arithmetic in the shape, which is about
+    /// half the cost of a dual evaluation.
+    pub fn evaluate_on_shape(
+        &mut self,
+        y: &State<T>,
+        targets: &[T; N_FILTERS],
+        shape: &Shape<f64>,
+        dy: &mut State<T>,
+    ) -> Evaluation<T> {
+        self.work.shape.set_constant(shape);
+        let head = self.body_kinematics(y);
+        self.evaluate_kinematics(y, targets, &head, dy)
+    }
+
+    /// The loads, the balance and the state derivative from the kinematics in the
+    /// workspace.
+    fn evaluate_kinematics(
+        &mut self,
+        y: &State<T>,
+        targets: &[T; N_FILTERS],
+        head: &HeadState<T>,
+        dy: &mut State<T>,
+    ) -> Evaluation<T> {
+        let head = *head;
         let water = Self::water(&head, y);
         let tail = self.tail_load(&water);
         let nose = self.nose(&head, &water);
@@ -446,32 +550,43 @@ impl<T: Real> Dynamics<T> {
         let weight = self.gravity;
         let (mut lin, mut cross_block, mut ang) = (Sym3::zero(), [Vec3::zero(); 3], Sym3::zero());
         let (mut b_lin, mut b_ang) = (Vec3::zero(), Vec3::zero());
-        for i in 0..g.cells {
-            let k = self.work.cells[i];
-            let (mu, ma2, ma3, ia, j) = (g.mu[i], g.ma2[i], g.ma3[i], g.ia[i], g.j[i]);
+        let w = &mut self.work;
+        let cells = w.cells.iter().zip(&self.sections).zip(&mut w.loads);
+        for (i, ((k, c), out)) in cells.enumerate() {
+            let (mu, ma2, ma3, ia, j) = (c.mu, c.ma2, c.ma3, c.ia, c.j);
             let r = &k.frame;
             let (t1, t2, t3) = (r.c[0], r.c[1], r.c[2]);
-            let reactive =
-                fluid::reactive_loads(ma2, ma3, ia, k.v, k.spin, r.tr_mul_vec(water.current_rate));
-            let viscous = self.resistance.cell_viscous_force(g, i, k.v);
+            let section_current_rate = if water.steady {
+                Vec3::zero()
+            } else {
+                r.tr_mul_vec(water.current_rate)
+            };
+            let reactive = fluid::reactive_loads(ma2, ma3, ia, k.v, k.spin, section_current_rate);
+            let viscous = self
+                .resistance
+                .cell_viscous_force(&self.friction, g, i, k.v);
+            let local = r.mul_vec(reactive.force + viscous);
             // The Froude-Krylov force of an accelerating current (spec-3d section 5).
-            let fluid_force =
-                r.mul_vec(reactive.force + viscous) + water.current_rate * g.displaced[i];
+            let fluid_force = if water.steady {
+                local
+            } else {
+                local + water.current_rate * c.displaced
+            };
             let fluid_couple = r.mul_vec(reactive.couple);
-            let body_force = water.up * ((g.displaced[i] - mu) * weight);
+            let body_force = water.up * ((c.displaced - mu) * weight);
             let body_couple = t3.cross(water.up) * (mu * weight * self.ballast_offset);
             // J w from the section components of w.
             let jw = r.mul_vec(Vec3::new(k.spin.x * j[0], k.spin.y * j[1], k.spin.z * j[2]));
-            let w = &mut self.work;
-            w.fluid_force[i] = fluid_force;
-            w.fluid_couple[i] = fluid_couple;
-            w.body_force[i] = body_force;
-            w.body_couple[i] = body_couple;
-            w.spin_momentum[i] = jw;
+            *out = CellLoads {
+                fluid_force,
+                fluid_couple,
+                body_force,
+                body_couple,
+                spin_momentum: jw,
+            };
 
             let mc = Sym3::identity(mu).plus_outer(t2, ma2).plus_outer(t3, ma3);
-            let jeff = Sym3::zero()
-                .plus_outer(t1, j[0] + ia)
+            let jeff = Sym3::outer(t1, j[0] + ia)
                 .plus_outer(t2, j[1])
                 .plus_outer(t3, j[2]);
             let d = k.point.d;
@@ -527,35 +642,36 @@ impl<T: Real> Dynamics<T> {
         sys
     }
 
-    /// r'', dw/dt, the whole fluid loads and the net loads of every cell, and the
-    /// powers they make (spec-3d section 8): P_f over the fluid loads relative to the
-    /// water (without the point loads, added by the caller), P_g, and dKE/dt.
+    /// The whole fluid loads and the net loads of every cell from r'' and dw/dt,
+    /// and the powers they make (spec-3d section 8): P_f over the fluid loads
+    /// relative to the water (without the point loads, added by the caller), P_g,
+    /// and dKE/dt.
     fn complete_loads(&mut self, acc: Vec3<T>, ang_acc: Vec3<T>, water: &Water<T>) -> [T; 3] {
-        let g = &self.geom;
         let w = &mut self.work;
         let (mut fluid, mut gravity, mut kinetic) = (T::zero(), T::zero(), T::zero());
-        for i in 0..g.cells {
-            let k = &w.cells[i];
+        let cells = w
+            .cells
+            .iter()
+            .zip(&self.sections)
+            .zip(&w.loads)
+            .zip(w.net_load.iter_mut().zip(&mut w.spin_load));
+        for (((k, c), l), (net_load, spin_load)) in cells {
             let r = &k.frame;
             let (t1, t2, t3) = (r.c[0], r.c[1], r.c[2]);
             let a = acc + ang_acc.cross(k.point.d) + k.point.acc_free;
             let dw = ang_acc + k.spin_acc_free;
             let fluid_force =
-                w.fluid_force[i] - t2.scale(t2.dot(a) * g.ma2[i]) - t3.scale(t3.dot(a) * g.ma3[i]);
-            let fluid_couple = w.fluid_couple[i] - t1.scale(t1.dot(dw) * g.ia[i]);
-            let jdw = inertia_times(r, g.j[i], dw);
-            w.net_load[i] = a * g.mu[i] - fluid_force - w.body_force[i];
-            w.spin_load[i] = jdw + k.w.cross(w.spin_momentum[i]) - fluid_couple - w.body_couple[i];
-            w.acceleration[i] = a;
-            w.spin_acceleration[i] = dw;
-            w.fluid_force[i] = fluid_force;
-            w.fluid_couple[i] = fluid_couple;
+                l.fluid_force - t2.scale(t2.dot(a) * c.ma2) - t3.scale(t3.dot(a) * c.ma3);
+            let fluid_couple = l.fluid_couple - t1.scale(t1.dot(dw) * c.ia);
+            let jdw = inertia_times(r, c.j, dw);
+            *net_load = a * c.mu - fluid_force - l.body_force;
+            *spin_load = jdw + k.w.cross(l.spin_momentum) - fluid_couple - l.body_couple;
             let vel = k.point.vel;
             fluid = fluid + fluid_force.dot(vel - water.current) + fluid_couple.dot(k.w);
-            gravity = gravity + w.body_force[i].dot(vel) + w.body_couple[i].dot(k.w);
-            kinetic = kinetic + vel.dot(a) * g.mu[i] + k.w.dot(jdw);
+            gravity = gravity + l.body_force.dot(vel) + l.body_couple.dot(k.w);
+            kinetic = kinetic + vel.dot(a) * c.mu + k.w.dot(jdw);
         }
-        [fluid, gravity, kinetic].map(|p| p * g.h)
+        [fluid, gravity, kinetic].map(|p| p * self.geom.h)
     }
 
     /// P_f = -[integral (f.(r' - U_c) + c.w) + F_rT.(r'(L) - U_c) + (F_rH + F_vH).(r'(0) - U_c)]

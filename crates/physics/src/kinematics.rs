@@ -17,6 +17,7 @@
 //! `dynamics` turns the head's accelerations back into the world.
 use super::gait::Strain;
 use super::geometry::Geometry;
+use super::jet::Jet;
 use super::math::{Mat3, Quat, Real, Vec3};
 
 /// The body's shape in the head frame, from the strain at the cell midpoints.
@@ -41,6 +42,24 @@ pub struct Shape<T: Real = f64> {
     pub half_turn_rate: Vec<Vec3<T>>,
 }
 
+/// No cells at all, not even the nose's node: a placeholder that allocates nothing,
+/// for a shape taken out of its buffer while it is recomputed.
+impl<T: Real> Default for Shape<T> {
+    fn default() -> Self {
+        Shape {
+            strain: Vec::new(),
+            node_frame: Vec::new(),
+            xi: Vec::new(),
+            xi_rate: Vec::new(),
+            xi_acc: Vec::new(),
+            mid_frame: Vec::new(),
+            mid_spin: Vec::new(),
+            mid_spin_rate: Vec::new(),
+            half_turn_rate: Vec::new(),
+        }
+    }
+}
+
 impl<T: Real> Shape<T> {
     pub fn with_cells(cells: usize) -> Self {
         let zero = Vec3::zero();
@@ -55,6 +74,30 @@ impl<T: Real> Shape<T> {
             mid_spin_rate: vec![zero; cells],
             half_turn_rate: vec![zero; cells],
         }
+    }
+
+    /// The plain shape `plain` as constants of this scalar (zero derivative part).
+    pub fn set_constant(&mut self, plain: &Shape<f64>) {
+        fn lift<A, B: Copy>(to: &mut [A], from: &[B], f: impl Fn(B) -> A) {
+            for (a, &b) in to.iter_mut().zip(from) {
+                *a = f(b);
+            }
+        }
+        let jet = |j: Jet<f64>| Jet::new(T::cst(j.v), T::cst(j.d), T::cst(j.dd));
+        let vec = |v: Vec3<f64>| Vec3::cst(v.x, v.y, v.z);
+        let mat = |m: Mat3<f64>| Mat3::from_columns(vec(m.c[0]), vec(m.c[1]), vec(m.c[2]));
+        lift(&mut self.strain, &plain.strain, |k| Strain {
+            k2: jet(k.k2),
+            k3: jet(k.k3),
+        });
+        lift(&mut self.node_frame, &plain.node_frame, mat);
+        lift(&mut self.xi, &plain.xi, vec);
+        lift(&mut self.xi_rate, &plain.xi_rate, vec);
+        lift(&mut self.xi_acc, &plain.xi_acc, vec);
+        lift(&mut self.mid_frame, &plain.mid_frame, mat);
+        lift(&mut self.mid_spin, &plain.mid_spin, vec);
+        lift(&mut self.mid_spin_rate, &plain.mid_spin_rate, vec);
+        lift(&mut self.half_turn_rate, &plain.half_turn_rate, vec);
     }
 
     /// Frames, spins and xi along the body (spec-3d section 4), from the strain
@@ -86,7 +129,7 @@ impl<T: Real> Shape<T> {
             let (mid, mid_spin, mid_spin_rate) = half.apply(&frame, spin, spin_rate);
             let (rate, acc) = tangent_rates(mid_spin, mid_spin_rate);
             xi = xi + mid.c[0] * h;
-            xi_rate = xi_rate + mid.mul_vec(rate) * h;
+            xi_rate = xi_rate + mid.mul_transverse(rate.y, rate.z) * h;
             xi_acc = xi_acc + mid.mul_vec(acc) * h;
             (frame, spin, spin_rate) = half.apply(&mid, mid_spin, mid_spin_rate);
             *mid_frame = mid;
@@ -116,7 +159,8 @@ impl<T: Real> Shape<T> {
     }
 }
 
-/// In the section frame, d(e1)/dt = Om x e1 and d2(e1)/dt2 = Om x (Om x e1) + dOm/dt x e1.
+/// In the section frame, d(e1)/dt = Om x e1 and d2(e1)/dt2 = Om x (Om x e1) + dOm/dt x e1;
+/// the first has no e1 component.
 #[inline]
 fn tangent_rates<T: Real>(om: Vec3<T>, dom: Vec3<T>) -> (Vec3<T>, Vec3<T>) {
     let rate = Vec3::new(T::zero(), om.z, -om.y);
@@ -185,8 +229,29 @@ fn series_coefficients_at<T: Real, const TERMS: usize>(s: T) -> [T; 5] {
     [f0, f1, f2, f1p, f2p]
 }
 
-/// (f0, f1, f2, f1', f2') of [`SERIES`], from the series or the closed forms.
+/// (f0, f1) alone, the rotation's coefficients: the same values as
+/// [`rodrigues_coefficients`] gives (the same operations), without f2 and the slopes.
 #[inline]
+fn rotation_coefficients<T: Real>(s: T) -> (T, T) {
+    if s.re() < SHORT_SERIES_LIMIT {
+        return (
+            series::<T, 5>(s, &SERIES[0]).0,
+            series::<T, 5>(s, &SERIES[1]).0,
+        );
+    }
+    if s.re() < SERIES_LIMIT {
+        return (
+            series::<T, 10>(s, &SERIES[0]).0,
+            series::<T, 10>(s, &SERIES[1]).0,
+        );
+    }
+    let a = s.sqrt();
+    let (sin, cos) = a.sin_cos();
+    (sin / a, (-cos + 1.0) / s)
+}
+
+/// (f0, f1, f2, f1', f2') of [`SERIES`], from the series or the closed forms.
+#[inline(always)]
 fn rodrigues_coefficients<T: Real>(s: T) -> [T; 5] {
     if s.re() < SHORT_SERIES_LIMIT {
         return series_coefficients_at::<T, 5>(s);
@@ -247,7 +312,7 @@ impl<T: Real> HalfTurn<T> {
     /// exp(hat(theta)) for theta = (0, b, c).
     fn rotation(b: T, c: T) -> Mat3<T> {
         let s = b * b + c * c;
-        let [f0, f1, ..] = rodrigues_coefficients(s);
+        let (f0, f1) = rotation_coefficients(s);
         Self::rotation_from(b, c, s, f0, f1)
     }
 
@@ -404,19 +469,25 @@ pub fn body_kinematics<T: Real>(
     cells: &mut [CellKinematics<T>],
     nodes: &mut [PointKinematics<T>],
 ) {
-    for (i, node) in nodes.iter_mut().enumerate() {
-        *node = node_kinematics(head, shape.xi[i], shape.xi_rate[i], shape.xi_acc[i]);
+    let xi = shape.xi.iter().zip(&shape.xi_rate).zip(&shape.xi_acc);
+    for (node, ((&x, &rate), &acc)) in nodes.iter_mut().zip(xi) {
+        *node = node_kinematics(head, x, rate, acc);
     }
     let w0 = head.w0_head;
-    for (i, cell) in cells.iter_mut().enumerate() {
-        let (a, b) = (&nodes[i], &nodes[i + 1]);
+    let segments = shape
+        .mid_frame
+        .iter()
+        .zip(&shape.mid_spin)
+        .zip(&shape.mid_spin_rate)
+        .zip(nodes.windows(2));
+    for (cell, (((&frame, &spin), &spin_rate), ends)) in cells.iter_mut().zip(segments) {
+        let (a, b) = (&ends[0], &ends[1]);
         let point = PointKinematics {
             d: (a.d + b.d) * 0.5,
             vel: (a.vel + b.vel) * 0.5,
             acc_free: (a.acc_free + b.acc_free) * 0.5,
         };
-        let frame = shape.mid_frame[i];
-        let relative_spin = frame.mul_vec(shape.mid_spin[i]);
+        let relative_spin = frame.mul_vec(spin);
         let w = w0 + relative_spin;
         *cell = CellKinematics {
             point,
@@ -424,7 +495,7 @@ pub fn body_kinematics<T: Real>(
             v: frame.tr_mul_vec(point.vel - current),
             spin: frame.tr_mul_vec(w),
             w,
-            spin_acc_free: w0.cross(relative_spin) + frame.mul_vec(shape.mid_spin_rate[i]),
+            spin_acc_free: w0.cross(relative_spin) + frame.mul_vec(spin_rate),
         };
     }
 }
@@ -432,7 +503,6 @@ pub fn body_kinematics<T: Real>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::jet::Jet;
     use crate::params::{BodyParams, FluidParams, HydroParams};
 
     #[test]

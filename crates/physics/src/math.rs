@@ -42,6 +42,8 @@ pub trait Real:
     /// self^p for self > 0.
     fn powf(self, p: f64) -> Self;
     fn is_finite(self) -> bool;
+    /// Exactly zero, derivative included: a term it multiplies may be left out.
+    fn is_zero(self) -> bool;
 
     #[inline]
     fn zero() -> Self {
@@ -90,6 +92,10 @@ impl Real for f64 {
     fn is_finite(self) -> bool {
         f64::is_finite(self)
     }
+    #[inline]
+    fn is_zero(self) -> bool {
+        self == 0.0
+    }
 }
 
 /// Dual numbers: the arithmetic is num-dual's; the elementary functions apply
@@ -127,6 +133,10 @@ impl Real for Dual64 {
     #[inline]
     fn is_finite(self) -> bool {
         self.re.is_finite() && self.eps.is_finite()
+    }
+    #[inline]
+    fn is_zero(self) -> bool {
+        self.re == 0.0 && self.eps == 0.0
     }
 }
 
@@ -184,6 +194,12 @@ impl<T: Real> Vec3<T> {
         )
     }
 
+    /// self x (0, y, z), without the products by the zero first component.
+    #[inline]
+    pub fn cross_transverse(self, y: T, z: T) -> Self {
+        Vec3::new(self.y * z - self.z * y, -(self.x * z), self.x * y)
+    }
+
     #[inline]
     pub fn scale(self, k: T) -> Self {
         Vec3::new(self.x * k, self.y * k, self.z * k)
@@ -217,6 +233,11 @@ impl<T: Real> Vec3<T> {
 
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
+    }
+
+    /// Exactly zero, derivatives included.
+    pub fn is_zero(self) -> bool {
+        self.x.is_zero() && self.y.is_zero() && self.z.is_zero()
     }
 }
 
@@ -278,6 +299,13 @@ impl<T: Real> Mat3<T> {
     #[inline]
     pub fn mul_vec(&self, v: Vec3<T>) -> Vec3<T> {
         self.c[0].scale(v.x) + self.c[1].scale(v.y) + self.c[2].scale(v.z)
+    }
+
+    /// M (0, y, z): for a vector known to have no first component, without the
+    /// products by that zero.
+    #[inline]
+    pub fn mul_transverse(&self, y: T, z: T) -> Vec3<T> {
+        self.c[1].scale(y) + self.c[2].scale(z)
     }
 
     /// M^T v: the components of v on the columns.
