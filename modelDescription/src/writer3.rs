@@ -26,7 +26,9 @@ use eelswimmer::fmu::arrays::{self, ArrayVariable};
 use eelswimmer::fmu::variables as table;
 
 use crate::rules::{causality_str, variability_str};
-use crate::writer::{W, close, default_experiment, empty, log_categories, open, unit_definitions};
+use crate::writer::{
+    W, close, default_experiment, empty, log_categories, open, real, unit_definitions,
+};
 use crate::{Causality, ModelDescription, ScalarVariable, VarType, rules};
 
 const VEC_WRITE: &str = "writing XML into a Vec<u8> cannot fail";
