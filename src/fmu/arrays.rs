@@ -14,6 +14,15 @@ use super::variables::{self, Variable};
 /// unused by the table. The FMI 3 front end answers it with the instance time.
 pub const TIME_VALUE_REFERENCE: u32 = 0;
 
+/// The variable FMI 3 requires for the model-exchange event indicator (the
+/// phase's distance to the next cycle-sample level, see `fmu::exchange`):
+/// value reference 600, unused by the table; the FMI 3 front end answers it
+/// from the event-indicator vector. FMI 2 has no such variable.
+pub const EVENT_INDICATOR_VALUE_REFERENCE: u32 = 600;
+/// Its name and description in the FMI 3 modelDescription.xml.
+pub const EVENT_INDICATOR_NAME: &str = "event.cycle_sample";
+pub const EVENT_INDICATOR_DESCRIPTION: &str = "Event indicator of Model Exchange: the wave phase's distance to the next cycle-sample level (crosses zero at each sample)";
+
 /// An array variable and its element rows, in element order.
 pub struct ArrayVariable {
     pub name: &'static str,

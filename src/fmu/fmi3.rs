@@ -12,4 +12,8 @@ impl Arrays for EelFmu {
     fn independent_variable() -> u32 {
         arrays::TIME_VALUE_REFERENCE
     }
+
+    fn event_indicator_variables() -> &'static [u32] {
+        &[arrays::EVENT_INDICATOR_VALUE_REFERENCE]
+    }
 }

@@ -351,6 +351,14 @@ impl<M: Model> Instance<M> {
         Err(self.reject(format_args!("{what} = {n}, but the model has {expected}")))
     }
 
+    pub fn continuous_state_count(&self) -> usize {
+        self.model.continuous_state_count()
+    }
+
+    pub fn event_indicator_count(&self) -> usize {
+        self.model.event_indicator_count()
+    }
+
     pub fn enter_event_mode(&mut self) -> Status {
         self.clock.state = State::EventMode;
         Status::Ok

@@ -10,8 +10,13 @@
 //! - [`store`]: the FMU states handed out, under handles that are never reused.
 //! - [`blob`]: the serialised FMU state format.
 //! - [`boundary`]: the C-boundary guard: instance pointers, panics, re-entry.
+//! - [`calls`]: the bodies of the C functions that FMI 2 and FMI 3 share
+//!   (guard and mask check, FMU states, model-exchange vectors).
+//! - `exports`: the emitter of the `extern "C"` symbols from a function table.
 pub mod blob;
 pub mod boundary;
+pub mod calls;
+mod exports;
 pub mod instance;
 pub mod logger;
 pub mod model;

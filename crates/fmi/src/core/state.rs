@@ -76,3 +76,60 @@ pub const fn mask(states: &[State]) -> Mask {
 
 /// Every state an instance can be in short of fatal.
 pub const ALIVE: Mask = mask(&State::ALL).without(Fatal);
+
+/// Model exchange after initialisation: where the time may be set and event
+/// mode entered (FMI 2.0 section 3.2.3, FMI 3.0 section 3.2; the same in both).
+pub const ME_RUNNING: Mask = mask(&[EventMode, ContinuousTimeMode]);
+/// Where derivatives, event indicators, states and nominals may be read. The
+/// state vector exists once initialisation is left (the model is built from
+/// the values set then), so both versions leave Initialization Mode out.
+pub const ME_QUERY: Mask = mask(&[EventMode, ContinuousTimeMode, Terminated, Error]);
+
+/// From a front end's function table: the enum of its functions on an
+/// instance and their calling-sequence rules ([`Function`] and
+/// `CALLING_SEQUENCE` in the invoking module, whose `Function::allowed` the
+/// guard checks). Invoked as `crate::fmiN_function_table!(emit_calling_sequence)`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! emit_calling_sequence {
+    (
+        [] without_instance { $($_free:tt)* }
+        with_instance { $( $variant:ident [$mask:expr] fn $name:ident $_args:tt -> $_ret:ty => $_target:ident $_call:tt ; )* }
+    ) => {
+        /// The functions that take an instance, in table order.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum Function {
+            $($variant,)*
+        }
+
+        /// A row of the calling-sequence table.
+        pub struct Rule {
+            pub function: Function,
+            pub name: &'static str,
+            pub allowed: Mask,
+        }
+
+        /// The calling-sequence table, in [`Function`] order.
+        pub static CALLING_SEQUENCE: &[Rule] = &[
+            $(Rule { function: Function::$variant, name: stringify!($name), allowed: $mask },)*
+        ];
+
+        impl Function {
+            pub fn rule(self) -> &'static Rule {
+                &CALLING_SEQUENCE[self as usize]
+            }
+
+            pub fn name(self) -> &'static str {
+                self.rule().name
+            }
+
+            pub fn allowed(self) -> Mask {
+                self.rule().allowed
+            }
+
+            pub fn allowed_in(self, state: State) -> bool {
+                self.allowed().contains(state)
+            }
+        }
+    };
+}

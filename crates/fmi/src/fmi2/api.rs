@@ -12,18 +12,17 @@
 #![allow(clippy::too_many_arguments)] // The standard's signatures, plus the function.
 
 use std::ffi::c_char;
-use std::num::NonZeroUsize;
 
 use super::logger::Fmi2Sink;
 use super::states::Function;
 use super::types::fmi2Status::{self, *};
 use super::types::*;
 use crate::core::boundary::{self, slice, slice_mut, string};
+use crate::core::calls::{self, StateNames};
 use crate::core::instance::Instance;
 use crate::core::logger::{Category, LogSink, Logger};
 use crate::core::model::{CoSimulation, ValueType};
 use crate::core::status::Status;
-use crate::core::store::Handle;
 
 /// The entry wrapper of every function on an instance: the boundary guard
 /// (NULL, re-entry, panics), then the calling-sequence check of `function`,
@@ -37,20 +36,11 @@ pub unsafe fn guarded<M: CoSimulation>(
     body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> fmi2Status {
     // SAFETY: forwarded module contract.
-    let status = unsafe {
-        boundary::guarded::<M>(c, |instance| {
-            match instance.enter(function.name(), function.allowed()) {
-                Ok(()) => body(instance),
-                Err(status) => status,
-            }
-        })
-    };
-    status.into()
+    unsafe { calls::guarded::<M>(function.name(), function.allowed(), c, body) }.into()
 }
 
-/// [`guarded`] for the model-exchange functions: a co-simulation instance
-/// answers "not supported" in any live state, which says more than "illegal
-/// call sequence"; a model-exchange instance goes through the function's mask.
+/// [`guarded`] for the model-exchange functions (a co-simulation instance
+/// answers "not supported").
 ///
 /// # Safety
 /// Module contract for `c`.
@@ -60,39 +50,19 @@ unsafe fn guarded_me<M: CoSimulation>(
     body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> fmi2Status {
     // SAFETY: forwarded module contract.
-    let status = unsafe {
-        boundary::guarded::<M>(c, |instance| {
-            if !instance.is_model_exchange() {
-                let allowed = crate::core::state::ALIVE;
-                return match instance.enter(function.name(), allowed) {
-                    Ok(()) => {
-                        instance.unsupported("model exchange; this instance is co-simulation")
-                    }
-                    Err(status) => status,
-                };
-            }
-            match instance.enter(function.name(), function.allowed()) {
-                Ok(()) => body(instance),
-                Err(status) => status,
-            }
-        })
-    };
-    status.into()
+    unsafe { calls::guarded_model_exchange::<M>(function.name(), function.allowed(), c, body) }
+        .into()
 }
 
-fn null_argument(instance: &Instance<impl CoSimulation>, name: &str) -> Status {
-    instance.reject(format_args!("{name} is NULL"))
+fn null_argument<M: CoSimulation>(instance: &Instance<M>, name: &str) -> Status {
+    calls::null_argument(instance, name)
 }
 
-/// The importer's FMU-state pointer as a handle (NULL: none).
-fn handle(state: fmi2FMUstate) -> Option<Handle> {
-    NonZeroUsize::new(state.addr())
-}
-
-/// A handle as the importer's opaque pointer: a number, never dereferenced.
-fn pointer(handle: Handle) -> fmi2FMUstate {
-    std::ptr::without_provenance_mut(handle.get())
-}
+/// The FMI 2 names in FMU-state messages.
+const STATE_NAMES: StateNames = StateNames {
+    state: "FMUstate",
+    size_function: "fmi2SerializedFMUstateSize",
+};
 
 // ---------------------------------------------------------------------------
 // Without an instance
@@ -199,23 +169,10 @@ pub unsafe fn set_debug_logging<M: CoSimulation>(
     n_categories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: module contract (the strings' too).
     unsafe {
         guarded::<M>(function, c, |inst| {
-            // SAFETY: `categories` holds `n_categories` strings (module contract).
-            let Some(list) = slice(categories, n_categories) else {
-                return null_argument(inst, "categories");
-            };
-            let mut names = Vec::with_capacity(list.len());
-            for &p in list {
-                // SAFETY: each entry is NULL or NUL-terminated (module contract).
-                match string(p) {
-                    Some(s) => names.push(s),
-                    None => return null_argument(inst, "a category name"),
-                }
-            }
-            let names: Vec<&str> = names.iter().map(|s| s.as_ref()).collect();
-            inst.set_debug_logging(logging_on != FMI2_FALSE, &names)
+            calls::set_debug_logging(inst, logging_on != FMI2_FALSE, n_categories, categories)
         })
     }
 }
@@ -522,17 +479,7 @@ pub unsafe fn get_fmu_state<M: CoSimulation>(
     // SAFETY: module contract.
     unsafe {
         guarded::<M>(function, c, |inst| {
-            // SAFETY: a non-NULL `state` is valid for reads and writes (contract).
-            let Some(slot) = state.as_mut() else {
-                return null_argument(inst, "FMUstate");
-            };
-            match inst.get_fmu_state(handle(*slot)) {
-                Ok(h) => {
-                    *slot = pointer(h);
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
+            calls::get_fmu_state(inst, STATE_NAMES, state)
         })
     }
 }
@@ -546,9 +493,8 @@ pub unsafe fn set_fmu_state<M: CoSimulation>(
 ) -> fmi2Status {
     // SAFETY: module contract; the handle is looked up, never dereferenced.
     unsafe {
-        guarded::<M>(function, c, |inst| match handle(state) {
-            Some(h) => inst.set_fmu_state(h),
-            None => null_argument(inst, "FMUstate"),
+        guarded::<M>(function, c, |inst| {
+            calls::set_fmu_state(inst, STATE_NAMES, state)
         })
     }
 }
@@ -563,19 +509,7 @@ pub unsafe fn free_fmu_state<M: CoSimulation>(
     // SAFETY: module contract.
     unsafe {
         guarded::<M>(function, c, |inst| {
-            // SAFETY: a non-NULL `state` is valid for reads and writes (contract).
-            let Some(slot) = state.as_mut() else {
-                return null_argument(inst, "FMUstate");
-            };
-            // Freeing NULL is a no-op, as free(NULL) is.
-            let Some(h) = handle(*slot) else {
-                return Status::Ok;
-            };
-            let status = inst.free_fmu_state(h);
-            if status == Status::Ok {
-                *slot = std::ptr::null_mut();
-            }
-            status
+            calls::free_fmu_state(inst, STATE_NAMES, state)
         })
     }
 }
@@ -591,20 +525,7 @@ pub unsafe fn serialized_fmu_state_size<M: CoSimulation>(
     // SAFETY: module contract.
     unsafe {
         guarded::<M>(function, c, |inst| {
-            // SAFETY: a non-NULL `size` is valid for writing (contract).
-            let Some(out) = size.as_mut() else {
-                return null_argument(inst, "size");
-            };
-            let Some(h) = handle(state) else {
-                return null_argument(inst, "FMUstate");
-            };
-            match inst.serialize_fmu_state(h) {
-                Ok(bytes) => {
-                    *out = bytes.len();
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
+            calls::serialized_fmu_state_size(inst, STATE_NAMES, state, size)
         })
     }
 }
@@ -618,28 +539,10 @@ pub unsafe fn serialize_fmu_state<M: CoSimulation>(
     bytes: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: module contract (fmi2Byte is a C char, the size of a byte).
     unsafe {
         guarded::<M>(function, c, |inst| {
-            let Some(h) = handle(state) else {
-                return null_argument(inst, "FMUstate");
-            };
-            let serialized = match inst.serialize_fmu_state(h) {
-                Ok(b) => b,
-                Err(status) => return status,
-            };
-            if size != serialized.len() {
-                return inst.reject(format_args!(
-                    "size = {size}, but the state needs {} bytes (fmi2SerializedFMUstateSize)",
-                    serialized.len()
-                ));
-            }
-            // SAFETY: `bytes` holds `size` writable bytes (contract).
-            let Some(out) = slice_mut(bytes.cast::<u8>(), size) else {
-                return null_argument(inst, "serializedState");
-            };
-            out.copy_from_slice(&serialized);
-            Status::Ok
+            calls::serialize_fmu_state(inst, STATE_NAMES, state, bytes.cast::<u8>(), size)
         })
     }
 }
@@ -654,24 +557,10 @@ pub unsafe fn deserialize_fmu_state<M: CoSimulation>(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: module contract (fmi2Byte is a C char, the size of a byte).
     unsafe {
         guarded::<M>(function, c, |inst| {
-            // SAFETY: `bytes` holds `size` readable bytes (contract).
-            let Some(input) = slice(bytes.cast::<u8>(), size) else {
-                return null_argument(inst, "serializedState");
-            };
-            // SAFETY: a non-NULL `state` is valid for reads and writes (contract).
-            let Some(slot) = state.as_mut() else {
-                return null_argument(inst, "FMUstate");
-            };
-            match inst.deserialize_fmu_state(input, handle(*slot)) {
-                Ok(h) => {
-                    *slot = pointer(h);
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
+            calls::deserialize_fmu_state(inst, STATE_NAMES, bytes.cast::<u8>(), size, state)
         })
     }
 }
@@ -937,11 +826,7 @@ pub unsafe fn set_continuous_states<M: CoSimulation>(
     // SAFETY: module contract.
     unsafe {
         guarded_me::<M>(function, c, |inst| {
-            // SAFETY: `nx` elements (contract).
-            let Some(values) = slice(x, nx) else {
-                return null_argument(inst, "x[]");
-            };
-            inst.set_continuous_states(values)
+            calls::set_continuous_states(inst, x, nx, "x[]")
         })
     }
 }
@@ -961,11 +846,7 @@ unsafe fn vector_getter<M: CoSimulation>(
     // SAFETY: module contract.
     unsafe {
         guarded_me::<M>(function, c, |inst| {
-            // SAFETY: `n` writable elements (contract).
-            let Some(values) = slice_mut(out, n) else {
-                return null_argument(inst, name);
-            };
-            get(inst, values)
+            calls::vector_getter(inst, out, n, name, get)
         })
     }
 }

@@ -3,7 +3,8 @@
 //! from that table, the [`Function`] enum and [`CALLING_SEQUENCE`] (for every
 //! function, the states in which it may be called). The boundary guard checks
 //! it before anything runs.
-pub use crate::core::state::{ALIVE, Mask, State, mask};
+pub use crate::core::state::{ALIVE, ME_QUERY, ME_RUNNING, Mask, State, mask};
+use crate::emit_calling_sequence;
 
 use State::*;
 
@@ -29,10 +30,6 @@ pub const WRITABLE: Mask = mask(&[
     ContinuousTimeMode,
 ]);
 pub const STATUS_QUERY: Mask = mask(&[StepComplete, StepInProgress, StepFailed, Terminated]);
-/// Model exchange after initialisation: where the time may be set.
-pub const ME_RUNNING: Mask = mask(&[EventMode, ContinuousTimeMode]);
-/// Where derivatives, event indicators and states may be read.
-pub const ME_QUERY: Mask = mask(&[EventMode, ContinuousTimeMode, Terminated, Error]);
 /// Where the standard allows terminating (either interface).
 pub const TERMINABLE: Mask = mask(&[
     StepComplete,
@@ -42,51 +39,7 @@ pub const TERMINABLE: Mask = mask(&[
     ContinuousTimeMode,
 ]);
 
-/// A row of the calling-sequence table.
-pub struct Rule {
-    pub function: Function,
-    pub name: &'static str,
-    pub allowed: Mask,
-}
-
-/// From the function table: the enum of functions on an instance, and their rules.
-macro_rules! emit_calling_sequence {
-    (
-        [] without_instance { $($_free:tt)* }
-        with_instance { $( $variant:ident [$mask:expr] fn $name:ident $_args:tt -> $_ret:ty => $_target:ident $_call:tt ; )* }
-    ) => {
-        /// The FMI 2.0 functions that take an instance, in table order.
-        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-        pub enum Function {
-            $($variant,)*
-        }
-
-        /// The calling-sequence table, in [`Function`] order.
-        pub static CALLING_SEQUENCE: &[Rule] = &[
-            $(Rule { function: Function::$variant, name: stringify!($name), allowed: $mask },)*
-        ];
-    };
-}
-
 crate::fmi2_function_table!(emit_calling_sequence);
-
-impl Function {
-    pub fn rule(self) -> &'static Rule {
-        &CALLING_SEQUENCE[self as usize]
-    }
-
-    pub fn name(self) -> &'static str {
-        self.rule().name
-    }
-
-    pub fn allowed(self) -> Mask {
-        self.rule().allowed
-    }
-
-    pub fn allowed_in(self, state: State) -> bool {
-        self.allowed().contains(state)
-    }
-}
 
 #[cfg(test)]
 mod tests {

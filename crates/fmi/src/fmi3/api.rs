@@ -13,18 +13,17 @@
 #![allow(clippy::too_many_arguments)] // The standard's signatures, plus the function.
 
 use std::ffi::c_char;
-use std::num::NonZeroUsize;
 
 use super::Arrays;
 use super::logger::Fmi3Sink;
 use super::states::Function;
 use super::types::*;
 use crate::core::boundary::{self, slice, slice_mut, string};
+use crate::core::calls::{self, StateNames};
 use crate::core::instance::Instance;
 use crate::core::logger::{Category, LogSink, Logger};
 use crate::core::model::{CoSimulation, ValueType};
 use crate::core::status::Status;
-use crate::core::store::Handle;
 
 /// What a model needs to be exported through FMI 3.
 pub trait Fmi3Model: CoSimulation + Arrays {}
@@ -41,29 +40,33 @@ unsafe fn guarded<M: Fmi3Model>(
     body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> fmi3Status {
     // SAFETY: forwarded module contract.
-    let status = unsafe {
-        boundary::guarded::<M>(instance, |inst| {
-            match inst.enter(function.name(), function.allowed()) {
-                Ok(()) => body(inst),
-                Err(status) => status,
-            }
-        })
-    };
-    status.into()
+    unsafe { calls::guarded::<M>(function.name(), function.allowed(), instance, body) }.into()
 }
 
-fn null_argument<M: Fmi3Model>(instance: &Instance<M>, name: &str) -> Status {
-    instance.reject(format_args!("{name} is NULL"))
+/// [`guarded`] for the model-exchange functions (a co-simulation instance
+/// answers "not supported").
+///
+/// # Safety
+/// Module contract for `instance`.
+unsafe fn guarded_me<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
+) -> fmi3Status {
+    // SAFETY: forwarded module contract.
+    unsafe {
+        calls::guarded_model_exchange::<M>(function.name(), function.allowed(), instance, body)
+    }
+    .into()
 }
 
-fn handle(state: fmi3FMUState) -> Option<Handle> {
-    NonZeroUsize::new(state.addr())
-}
+use calls::null_argument;
 
-/// A handle as the importer's opaque pointer: a number, never dereferenced.
-fn pointer(handle: Handle) -> fmi3FMUState {
-    std::ptr::without_provenance_mut(handle.get())
-}
+/// The FMI 3 names in FMU-state messages.
+const STATE_NAMES: StateNames = StateNames {
+    state: "FMUState",
+    size_function: "fmi3SerializedFMUStateSize",
+};
 
 /// The scalar value references behind `refs` (array variables expanded).
 fn expand<M: Arrays>(refs: &[u32]) -> Vec<u32> {
@@ -123,6 +126,23 @@ fn log_refusal(logger: &Logger, function: &str, message: &str) -> fmi3Instance {
     std::ptr::null_mut()
 }
 
+/// Refuses a token that is not this FMU's (the message for the log), or NULL.
+///
+/// # Safety
+/// `token` NULL or NUL-terminated.
+unsafe fn check_token<M: Fmi3Model>(token: fmi3String) -> Result<(), String> {
+    // SAFETY: caller's guarantee on strings.
+    let given = unsafe { string(token) };
+    if given.as_deref() == Some(M::guid()) {
+        return Ok(());
+    }
+    Err(format!(
+        "instantiationToken {} does not match this FMU's {}",
+        given.as_deref().unwrap_or("NULL"),
+        M::guid()
+    ))
+}
+
 /// # Safety
 /// Strings NULL or NUL-terminated; `required` NULL or `n_required` elements.
 pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
@@ -144,17 +164,12 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
         let refuse =
             |message: String| log_refusal(&logger, "fmi3InstantiateCoSimulation", &message);
         // SAFETY: caller's guarantee on strings.
-        let given = unsafe { string(token) };
-        if given.as_deref() != Some(M::guid()) {
-            return refuse(format!(
-                "instantiationToken {} does not match this FMU's {}",
-                given.as_deref().unwrap_or("NULL"),
-                M::guid()
-            ));
+        if let Err(message) = unsafe { check_token::<M>(token) } {
+            return refuse(message);
         }
         if is_true(event_mode_used) {
             return refuse(
-                "eventModeUsed = true is not supported: this FMU has no events (hasEventMode is false)"
+                "eventModeUsed = true is not supported: this FMU has no events in co-simulation (hasEventMode is false)"
                     .into(),
             );
         }
@@ -170,7 +185,37 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
     result.unwrap_or(std::ptr::null_mut())
 }
 
-/// Model exchange and scheduled execution: logged and refused (NULL).
+/// An instance for model exchange: initialisation ends in event mode, and the
+/// importer's solver integrates the continuous states.
+///
+/// # Safety
+/// Strings NULL or NUL-terminated.
+pub unsafe fn instantiate_model_exchange<M: Fmi3Model>(
+    _instance_name: fmi3String,
+    token: fmi3String,
+    _resource_path: fmi3String,
+    _visible: fmi3Boolean,
+    logging_on: fmi3Boolean,
+    environment: fmi3InstanceEnvironment,
+    log_message: Option<fmi3LogMessageCallback>,
+) -> fmi3Instance {
+    let result = std::panic::catch_unwind(|| {
+        let logger = new_logger::<M>(logging_on, environment, log_message);
+        let refuse =
+            |message: String| log_refusal(&logger, "fmi3InstantiateModelExchange", &message);
+        if !M::provides_model_exchange() {
+            return refuse("not supported (model exchange; this FMU is co-simulation only)".into());
+        }
+        // SAFETY: caller's guarantee on strings.
+        if let Err(message) = unsafe { check_token::<M>(token) } {
+            return refuse(message);
+        }
+        boundary::into_raw(Instance::<M>::new_model_exchange(logger))
+    });
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// Scheduled execution: logged and refused (NULL).
 ///
 /// # Safety
 /// None needed beyond the standard's: no pointer argument is read.
@@ -213,23 +258,10 @@ pub unsafe fn set_debug_logging<M: Fmi3Model>(
     n_categories: usize,
     categories: *const fmi3String,
 ) -> fmi3Status {
-    // SAFETY: module contract.
+    // SAFETY: module contract (the strings' too).
     unsafe {
         guarded::<M>(function, instance, |inst| {
-            // SAFETY: `categories` holds `n_categories` strings (module contract).
-            let Some(list) = slice(categories, n_categories) else {
-                return null_argument(inst, "categories");
-            };
-            let mut names = Vec::with_capacity(list.len());
-            for &p in list {
-                // SAFETY: each entry is NULL or NUL-terminated (module contract).
-                match string(p) {
-                    Some(s) => names.push(s),
-                    None => return null_argument(inst, "a category name"),
-                }
-            }
-            let names: Vec<&str> = names.iter().map(|s| s.as_ref()).collect();
-            inst.set_debug_logging(is_true(logging_on), &names)
+            calls::set_debug_logging(inst, is_true(logging_on), n_categories, categories)
         })
     }
 }
@@ -326,7 +358,25 @@ unsafe fn get_values<M: Fmi3Model, T>(
     }
 }
 
-/// The values of `scalars`: the independent variable is the instance time,
+/// The variables the front end answers itself, not the model: the independent
+/// variable (the instance time) and the event indicators (the model-exchange
+/// vector, which FMI 3 names as variables).
+enum Answered {
+    Time,
+    EventIndicator(usize),
+}
+
+fn answered_here<M: Fmi3Model>(value_reference: u32) -> Option<Answered> {
+    if value_reference == M::independent_variable() {
+        return Some(Answered::Time);
+    }
+    M::event_indicator_variables()
+        .iter()
+        .position(|&r| r == value_reference)
+        .map(Answered::EventIndicator)
+}
+
+/// The values of `scalars`: time and event indicators from the front end,
 /// every other value the model's.
 fn read_scalars<M: Fmi3Model>(
     inst: &mut Instance<M>,
@@ -334,19 +384,29 @@ fn read_scalars<M: Fmi3Model>(
     scalars: &[u32],
     out: &mut [f64],
 ) -> Status {
-    let time = M::independent_variable();
-    if value_type != ValueType::Real || !scalars.contains(&time) {
+    let ours = |r: u32| value_type == ValueType::Real && answered_here::<M>(r).is_some();
+    if !scalars.iter().any(|&r| ours(r)) {
         return inst.get_values(value_type, scalars, out);
     }
-    let model_refs: Vec<u32> = scalars.iter().copied().filter(|&r| r != time).collect();
+    let mut indicators = vec![0.0; M::event_indicator_variables().len()];
+    let wants_indicators = scalars
+        .iter()
+        .any(|&r| matches!(answered_here::<M>(r), Some(Answered::EventIndicator(_))));
+    if wants_indicators {
+        let status = inst.event_indicators(&mut indicators);
+        if status != Status::Ok {
+            return status;
+        }
+    }
+    let model_refs: Vec<u32> = scalars.iter().copied().filter(|&r| !ours(r)).collect();
     let mut model_values = vec![0.0; model_refs.len()];
     let status = inst.get_values(value_type, &model_refs, &mut model_values);
     let mut from_model = model_values.into_iter();
     for (o, &r) in out.iter_mut().zip(scalars) {
-        *o = if r == time {
-            inst.time()
-        } else {
-            from_model.next().unwrap_or(0.0)
+        *o = match answered_here::<M>(r) {
+            Some(Answered::Time) => inst.time(),
+            Some(Answered::EventIndicator(k)) => indicators[k],
+            None => from_model.next().unwrap_or(0.0),
         };
     }
     status
@@ -624,17 +684,7 @@ pub unsafe fn get_fmu_state<M: Fmi3Model>(
     // SAFETY: module contract.
     unsafe {
         guarded::<M>(function, instance, |inst| {
-            // SAFETY: a non-NULL `state` is valid for reads and writes (contract).
-            let Some(slot) = state.as_mut() else {
-                return null_argument(inst, "FMUState");
-            };
-            match inst.get_fmu_state(handle(*slot)) {
-                Ok(h) => {
-                    *slot = pointer(h);
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
+            calls::get_fmu_state(inst, STATE_NAMES, state)
         })
     }
 }
@@ -646,11 +696,10 @@ pub unsafe fn set_fmu_state<M: Fmi3Model>(
     instance: fmi3Instance,
     state: fmi3FMUState,
 ) -> fmi3Status {
-    // SAFETY: module contract; the handle is looked up, never dereferenced.
+    // SAFETY: module contract.
     unsafe {
-        guarded::<M>(function, instance, |inst| match handle(state) {
-            Some(h) => inst.set_fmu_state(h),
-            None => null_argument(inst, "FMUState"),
+        guarded::<M>(function, instance, |inst| {
+            calls::set_fmu_state(inst, STATE_NAMES, state)
         })
     }
 }
@@ -665,19 +714,7 @@ pub unsafe fn free_fmu_state<M: Fmi3Model>(
     // SAFETY: module contract.
     unsafe {
         guarded::<M>(function, instance, |inst| {
-            // SAFETY: a non-NULL `state` is valid for reads and writes (contract).
-            let Some(slot) = state.as_mut() else {
-                return null_argument(inst, "FMUState");
-            };
-            // Freeing NULL is a no-op, as free(NULL) is.
-            let Some(h) = handle(*slot) else {
-                return Status::Ok;
-            };
-            let status = inst.free_fmu_state(h);
-            if status == Status::Ok {
-                *slot = std::ptr::null_mut();
-            }
-            status
+            calls::free_fmu_state(inst, STATE_NAMES, state)
         })
     }
 }
@@ -693,20 +730,7 @@ pub unsafe fn serialized_fmu_state_size<M: Fmi3Model>(
     // SAFETY: module contract.
     unsafe {
         guarded::<M>(function, instance, |inst| {
-            // SAFETY: a non-NULL `size` is valid for writing (contract).
-            let Some(out) = size.as_mut() else {
-                return null_argument(inst, "size");
-            };
-            let Some(h) = handle(state) else {
-                return null_argument(inst, "FMUState");
-            };
-            match inst.serialize_fmu_state(h) {
-                Ok(bytes) => {
-                    *out = bytes.len();
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
+            calls::serialized_fmu_state_size(inst, STATE_NAMES, state, size)
         })
     }
 }
@@ -723,25 +747,7 @@ pub unsafe fn serialize_fmu_state<M: Fmi3Model>(
     // SAFETY: module contract.
     unsafe {
         guarded::<M>(function, instance, |inst| {
-            let Some(h) = handle(state) else {
-                return null_argument(inst, "FMUState");
-            };
-            let serialized = match inst.serialize_fmu_state(h) {
-                Ok(b) => b,
-                Err(status) => return status,
-            };
-            if size != serialized.len() {
-                return inst.reject(format_args!(
-                    "size = {size}, but the state needs {} bytes (fmi3SerializedFMUStateSize)",
-                    serialized.len()
-                ));
-            }
-            // SAFETY: `bytes` holds `size` writable bytes (contract).
-            let Some(out) = slice_mut(bytes, size) else {
-                return null_argument(inst, "serializedState");
-            };
-            out.copy_from_slice(&serialized);
-            Status::Ok
+            calls::serialize_fmu_state(inst, STATE_NAMES, state, bytes, size)
         })
     }
 }
@@ -759,21 +765,7 @@ pub unsafe fn deserialize_fmu_state<M: Fmi3Model>(
     // SAFETY: module contract.
     unsafe {
         guarded::<M>(function, instance, |inst| {
-            // SAFETY: `bytes` holds `size` readable bytes (contract).
-            let Some(input) = slice(bytes, size) else {
-                return null_argument(inst, "serializedState");
-            };
-            // SAFETY: a non-NULL `state` is valid for reads and writes (contract).
-            let Some(slot) = state.as_mut() else {
-                return null_argument(inst, "FMUState");
-            };
-            match inst.deserialize_fmu_state(input, handle(*slot)) {
-                Ok(h) => {
-                    *slot = pointer(h);
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
+            calls::deserialize_fmu_state(inst, STATE_NAMES, bytes, size, state)
         })
     }
 }
@@ -841,20 +833,281 @@ pub unsafe fn unsupported<M: Fmi3Model>(
     unsafe { guarded::<M>(function, instance, |inst| inst.unsupported(what)) }
 }
 
-/// The model-exchange functions, on a co-simulation instance.
-///
+// ---------------------------------------------------------------------------
+// Model exchange (FMI 3.0 section 3)
+// ---------------------------------------------------------------------------
+
 /// # Safety
-/// Module contract (no other argument is touched).
-pub unsafe fn model_exchange<M: Fmi3Model>(
+/// Module contract.
+pub unsafe fn enter_event_mode<M: Fmi3Model>(
     function: Function,
     instance: fmi3Instance,
 ) -> fmi3Status {
     // SAFETY: module contract.
+    unsafe { guarded_me::<M>(function, instance, Instance::enter_event_mode) }
+}
+
+/// # Safety
+/// Module contract.
+pub unsafe fn enter_continuous_time_mode<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+) -> fmi3Status {
+    // SAFETY: module contract.
+    unsafe { guarded_me::<M>(function, instance, Instance::enter_continuous_time_mode) }
+}
+
+fn boolean(b: bool) -> fmi3Boolean {
+    if b { FMI3_TRUE } else { FMI3_FALSE }
+}
+
+/// One event iteration. The six out-arguments are checked before the model
+/// runs (a NULL one refuses the call and changes nothing).
+///
+/// # Safety
+/// Module contract; the out-pointers NULL or valid for writing.
+pub unsafe fn update_discrete_states<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+    discrete_states_need_update: *mut fmi3Boolean,
+    terminate_simulation: *mut fmi3Boolean,
+    nominals_changed: *mut fmi3Boolean,
+    values_changed: *mut fmi3Boolean,
+    next_event_time_defined: *mut fmi3Boolean,
+    next_event_time: *mut fmi3Float64,
+) -> fmi3Status {
+    // SAFETY: module contract.
     unsafe {
-        unsupported::<M>(
+        guarded_me::<M>(function, instance, |inst| {
+            // SAFETY: non-NULL out-pointers are valid for writing (contract).
+            let outs = (
+                discrete_states_need_update.as_mut(),
+                terminate_simulation.as_mut(),
+                nominals_changed.as_mut(),
+                values_changed.as_mut(),
+                next_event_time_defined.as_mut(),
+                next_event_time.as_mut(),
+            );
+            let (
+                Some(update),
+                Some(terminate),
+                Some(nominals),
+                Some(values),
+                Some(defined),
+                Some(time),
+            ) = outs
+            else {
+                return null_argument(
+                    inst,
+                    "discreteStatesNeedUpdate, terminateSimulation, nominalsOfContinuousStatesChanged, \
+                     valuesOfContinuousStatesChanged, nextEventTimeDefined or nextEventTime",
+                );
+            };
+            match inst.new_discrete_states() {
+                Ok(u) => {
+                    *update = boolean(u.discrete_states_need_update);
+                    *terminate = boolean(u.terminate_simulation);
+                    *nominals = boolean(u.nominals_of_continuous_states_changed);
+                    *values = boolean(u.values_of_continuous_states_changed);
+                    *defined = boolean(u.next_event_time.is_some());
+                    *time = u.next_event_time.unwrap_or(0.0);
+                    Status::Ok
+                }
+                Err(status) => status,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// Module contract; both flags NULL or valid for writing.
+pub unsafe fn completed_integrator_step<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+    _no_set_fmu_state_prior_to_current_point: fmi3Boolean,
+    enter_event_mode: *mut fmi3Boolean,
+    terminate_simulation: *mut fmi3Boolean,
+) -> fmi3Status {
+    // SAFETY: module contract.
+    unsafe {
+        guarded_me::<M>(function, instance, |inst| {
+            // SAFETY: non-NULL flags are valid for writing (contract).
+            let (Some(enter), Some(terminate)) =
+                (enter_event_mode.as_mut(), terminate_simulation.as_mut())
+            else {
+                return null_argument(inst, "enterEventMode or terminateSimulation");
+            };
+            match inst.completed_integrator_step() {
+                Ok(event) => {
+                    *enter = boolean(event);
+                    *terminate = FMI3_FALSE;
+                    Status::Ok
+                }
+                Err(status) => status,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// Module contract.
+pub unsafe fn set_time<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+    time: fmi3Float64,
+) -> fmi3Status {
+    // SAFETY: module contract.
+    unsafe { guarded_me::<M>(function, instance, |inst| inst.set_time(time)) }
+}
+
+/// # Safety
+/// Module contract; `x` NULL or `nx` elements.
+pub unsafe fn set_continuous_states<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+    x: *const fmi3Float64,
+    nx: usize,
+) -> fmi3Status {
+    // SAFETY: module contract.
+    unsafe {
+        guarded_me::<M>(function, instance, |inst| {
+            calls::set_continuous_states(inst, x, nx, "continuousStates[]")
+        })
+    }
+}
+
+/// A getter of a model-exchange vector: `n` values written through `out`.
+///
+/// # Safety
+/// Module contract; `out` NULL or `n` writable elements.
+unsafe fn vector_getter<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+    out: *mut fmi3Float64,
+    n: usize,
+    name: &str,
+    get: fn(&mut Instance<M>, &mut [f64]) -> Status,
+) -> fmi3Status {
+    // SAFETY: module contract.
+    unsafe {
+        guarded_me::<M>(function, instance, |inst| {
+            calls::vector_getter(inst, out, n, name, get)
+        })
+    }
+}
+
+/// # Safety
+/// Module contract; `derivatives` NULL or `nx` elements.
+pub unsafe fn get_continuous_state_derivatives<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+    derivatives: *mut fmi3Float64,
+    nx: usize,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        vector_getter::<M>(
             function,
             instance,
-            "model exchange; this FMU is co-simulation only",
+            derivatives,
+            nx,
+            "derivatives[]",
+            Instance::derivatives,
         )
+    }
+}
+
+/// # Safety
+/// Module contract; `indicators` NULL or `ni` elements.
+pub unsafe fn get_event_indicators<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+    indicators: *mut fmi3Float64,
+    ni: usize,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        vector_getter::<M>(
+            function,
+            instance,
+            indicators,
+            ni,
+            "eventIndicators[]",
+            Instance::event_indicators,
+        )
+    }
+}
+
+/// # Safety
+/// Module contract; `x` NULL or `nx` elements.
+pub unsafe fn get_continuous_states<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+    x: *mut fmi3Float64,
+    nx: usize,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        vector_getter::<M>(
+            function,
+            instance,
+            x,
+            nx,
+            "continuousStates[]",
+            Instance::continuous_states,
+        )
+    }
+}
+
+/// # Safety
+/// Module contract; `nominals` NULL or `nx` elements.
+pub unsafe fn get_nominals_of_continuous_states<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+    nominals: *mut fmi3Float64,
+    nx: usize,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        vector_getter::<M>(
+            function,
+            instance,
+            nominals,
+            nx,
+            "nominals[]",
+            Instance::nominals_of_continuous_states,
+        )
+    }
+}
+
+/// # Safety
+/// Module contract; `n` NULL or valid for writing.
+pub unsafe fn get_number_of_continuous_states<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+    n: *mut usize,
+) -> fmi3Status {
+    // SAFETY: module contract.
+    unsafe {
+        guarded_me::<M>(function, instance, |inst| {
+            let count = inst.continuous_state_count();
+            calls::write_out(inst, n, "nContinuousStates", count)
+        })
+    }
+}
+
+/// # Safety
+/// Module contract; `n` NULL or valid for writing.
+pub unsafe fn get_number_of_event_indicators<M: Fmi3Model>(
+    function: Function,
+    instance: fmi3Instance,
+    n: *mut usize,
+) -> fmi3Status {
+    // SAFETY: module contract.
+    unsafe {
+        guarded_me::<M>(function, instance, |inst| {
+            let count = inst.event_indicator_count();
+            calls::write_out(inst, n, "nEventIndicators", count)
+        })
     }
 }

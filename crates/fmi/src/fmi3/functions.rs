@@ -9,9 +9,10 @@
 //! - crate `fmi-importer`: the importer's function-pointer table.
 //!
 //! Every FMI 3.0 function has a row. Those of capabilities this layer does not
-//! offer (model exchange, scheduled execution, event mode, configuration mode,
-//! clocks, adjoint derivatives, variable dependencies, output derivatives,
-//! types without variables) answer fmi3Error with a log message saying so.
+//! offer (scheduled execution, event mode in co-simulation, configuration
+//! mode, clocks, adjoint derivatives, variable dependencies, output
+//! derivatives, types without variables) answer fmi3Error with a log message
+//! saying so; the model-exchange rows answer so on a co-simulation instance.
 
 /// The FMI 3.0 function table (see the module documentation); invoke as
 /// `fmi3_function_table!(emitter)` or `fmi3_function_table!(emitter, extra tokens)`.
@@ -24,15 +25,15 @@ macro_rules! fmi3_function_table {
                 fn fmi3GetVersion() -> *const c_char => version();
                 fn fmi3InstantiateModelExchange(
                     instanceName: fmi3String,
-                    _instantiationToken: fmi3String,
-                    _resourcePath: fmi3String,
-                    _visible: fmi3Boolean,
+                    instantiationToken: fmi3String,
+                    resourcePath: fmi3String,
+                    visible: fmi3Boolean,
                     loggingOn: fmi3Boolean,
                     instanceEnvironment: fmi3InstanceEnvironment,
                     logMessage: Option<fmi3LogMessageCallback>
                 ) -> fmi3Instance
-                    => refuse_instantiation(instanceName, loggingOn, instanceEnvironment, logMessage,
-                        "fmi3InstantiateModelExchange", "model exchange; this FMU is co-simulation only");
+                    => instantiate_model_exchange(instanceName, instantiationToken, resourcePath, visible,
+                        loggingOn, instanceEnvironment, logMessage);
                 fn fmi3InstantiateCoSimulation(
                     instanceName: fmi3String,
                     instantiationToken: fmi3String,
@@ -63,7 +64,7 @@ macro_rules! fmi3_function_table {
                     _unlockPreemption: Option<fmi3UnlockPreemptionCallback>
                 ) -> fmi3Instance
                     => refuse_instantiation(instanceName, loggingOn, instanceEnvironment, logMessage,
-                        "fmi3InstantiateScheduledExecution", "scheduled execution; this FMU is co-simulation only");
+                        "fmi3InstantiateScheduledExecution", "scheduled execution; this FMU offers co-simulation and model exchange only");
             }
             with_instance {
                 SetDebugLogging [ALIVE]
@@ -90,10 +91,11 @@ macro_rules! fmi3_function_table {
                 ExitInitializationMode [InitializationMode.bit()]
                 fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status
                     => exit_initialization_mode(instance);
-                EnterEventMode [UNSUPPORTED]
-                fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status
-                    => unsupported(instance, "event mode; this FMU has no events (instantiate with eventModeUsed = false)");
-                Terminate [mask(&[StepComplete, StepFailed])]
+                // Model exchange only: a co-simulation instance (instantiated with
+                // eventModeUsed = false, the only choice) answers "not supported".
+                EnterEventMode [ME_RUNNING]
+                fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status => enter_event_mode(instance);
+                Terminate [TERMINABLE]
                 fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status => terminate(instance);
                 Reset [SETTLED]
                 fn fmi3Reset(instance: fmi3Instance) -> fmi3Status => reset(instance);
@@ -301,45 +303,54 @@ macro_rules! fmi3_function_table {
                     -> fmi3Status => unsupported(instance, "clocks; this FMU has none");
                 EvaluateDiscreteStates [UNSUPPORTED]
                 fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status
-                    => unsupported(instance, "event mode; this FMU has no events");
-                UpdateDiscreteStates [UNSUPPORTED]
+                    => unsupported(instance, "providesEvaluateDiscreteStates is false");
+                UpdateDiscreteStates [EventMode.bit()]
                 fn fmi3UpdateDiscreteStates(instance: fmi3Instance,
-                    _discreteStatesNeedUpdate: *mut fmi3Boolean, _terminateSimulation: *mut fmi3Boolean,
-                    _nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
-                    _valuesOfContinuousStatesChanged: *mut fmi3Boolean,
-                    _nextEventTimeDefined: *mut fmi3Boolean, _nextEventTime: *mut fmi3Float64) -> fmi3Status
-                    => unsupported(instance, "event mode; this FMU has no events");
+                    discreteStatesNeedUpdate: *mut fmi3Boolean, terminateSimulation: *mut fmi3Boolean,
+                    nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
+                    valuesOfContinuousStatesChanged: *mut fmi3Boolean,
+                    nextEventTimeDefined: *mut fmi3Boolean, nextEventTime: *mut fmi3Float64) -> fmi3Status
+                    => update_discrete_states(instance, discreteStatesNeedUpdate, terminateSimulation,
+                        nominalsOfContinuousStatesChanged, valuesOfContinuousStatesChanged,
+                        nextEventTimeDefined, nextEventTime);
 
-                // Model exchange: never instantiated by this front end.
-                EnterContinuousTimeMode [UNSUPPORTED]
-                fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status => model_exchange(instance);
-                CompletedIntegratorStep [UNSUPPORTED]
-                fn fmi3CompletedIntegratorStep(instance: fmi3Instance, _noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
-                    _enterEventMode: *mut fmi3Boolean, _terminateSimulation: *mut fmi3Boolean) -> fmi3Status
-                    => model_exchange(instance);
-                SetTime [UNSUPPORTED]
-                fn fmi3SetTime(instance: fmi3Instance, _time: fmi3Float64) -> fmi3Status => model_exchange(instance);
-                SetContinuousStates [UNSUPPORTED]
-                fn fmi3SetContinuousStates(instance: fmi3Instance, _continuousStates: *const fmi3Float64,
-                    _nContinuousStates: usize) -> fmi3Status => model_exchange(instance);
-                GetContinuousStateDerivatives [UNSUPPORTED]
-                fn fmi3GetContinuousStateDerivatives(instance: fmi3Instance, _derivatives: *mut fmi3Float64,
-                    _nContinuousStates: usize) -> fmi3Status => model_exchange(instance);
-                GetEventIndicators [UNSUPPORTED]
-                fn fmi3GetEventIndicators(instance: fmi3Instance, _eventIndicators: *mut fmi3Float64,
-                    _nEventIndicators: usize) -> fmi3Status => model_exchange(instance);
-                GetContinuousStates [UNSUPPORTED]
-                fn fmi3GetContinuousStates(instance: fmi3Instance, _continuousStates: *mut fmi3Float64,
-                    _nContinuousStates: usize) -> fmi3Status => model_exchange(instance);
-                GetNominalsOfContinuousStates [UNSUPPORTED]
-                fn fmi3GetNominalsOfContinuousStates(instance: fmi3Instance, _nominals: *mut fmi3Float64,
-                    _nContinuousStates: usize) -> fmi3Status => model_exchange(instance);
-                GetNumberOfEventIndicators [UNSUPPORTED]
-                fn fmi3GetNumberOfEventIndicators(instance: fmi3Instance, _nEventIndicators: *mut usize)
-                    -> fmi3Status => model_exchange(instance);
-                GetNumberOfContinuousStates [UNSUPPORTED]
-                fn fmi3GetNumberOfContinuousStates(instance: fmi3Instance, _nContinuousStates: *mut usize)
-                    -> fmi3Status => model_exchange(instance);
+                // Model exchange (a co-simulation instance answers "not supported").
+                EnterContinuousTimeMode [EventMode.bit()]
+                fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status
+                    => enter_continuous_time_mode(instance);
+                CompletedIntegratorStep [ContinuousTimeMode.bit()]
+                fn fmi3CompletedIntegratorStep(instance: fmi3Instance, noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+                    enterEventMode: *mut fmi3Boolean, terminateSimulation: *mut fmi3Boolean) -> fmi3Status
+                    => completed_integrator_step(instance, noSetFMUStatePriorToCurrentPoint, enterEventMode,
+                        terminateSimulation);
+                SetTime [ME_RUNNING]
+                fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status => set_time(instance, time);
+                SetContinuousStates [ContinuousTimeMode.bit()]
+                fn fmi3SetContinuousStates(instance: fmi3Instance, continuousStates: *const fmi3Float64,
+                    nContinuousStates: usize) -> fmi3Status
+                    => set_continuous_states(instance, continuousStates, nContinuousStates);
+                GetContinuousStateDerivatives [ME_QUERY]
+                fn fmi3GetContinuousStateDerivatives(instance: fmi3Instance, derivatives: *mut fmi3Float64,
+                    nContinuousStates: usize) -> fmi3Status
+                    => get_continuous_state_derivatives(instance, derivatives, nContinuousStates);
+                GetEventIndicators [ME_QUERY]
+                fn fmi3GetEventIndicators(instance: fmi3Instance, eventIndicators: *mut fmi3Float64,
+                    nEventIndicators: usize) -> fmi3Status
+                    => get_event_indicators(instance, eventIndicators, nEventIndicators);
+                GetContinuousStates [ME_QUERY]
+                fn fmi3GetContinuousStates(instance: fmi3Instance, continuousStates: *mut fmi3Float64,
+                    nContinuousStates: usize) -> fmi3Status
+                    => get_continuous_states(instance, continuousStates, nContinuousStates);
+                GetNominalsOfContinuousStates [ME_QUERY]
+                fn fmi3GetNominalsOfContinuousStates(instance: fmi3Instance, nominals: *mut fmi3Float64,
+                    nContinuousStates: usize) -> fmi3Status
+                    => get_nominals_of_continuous_states(instance, nominals, nContinuousStates);
+                GetNumberOfEventIndicators [ME_COUNT]
+                fn fmi3GetNumberOfEventIndicators(instance: fmi3Instance, nEventIndicators: *mut usize)
+                    -> fmi3Status => get_number_of_event_indicators(instance, nEventIndicators);
+                GetNumberOfContinuousStates [ME_COUNT]
+                fn fmi3GetNumberOfContinuousStates(instance: fmi3Instance, nContinuousStates: *mut usize)
+                    -> fmi3Status => get_number_of_continuous_states(instance, nContinuousStates);
 
                 // Co-simulation.
                 EnterStepMode [UNSUPPORTED]
@@ -367,7 +378,7 @@ macro_rules! fmi3_function_table {
                 ActivateModelPartition [UNSUPPORTED]
                 fn fmi3ActivateModelPartition(instance: fmi3Instance, _clockReference: fmi3ValueReference,
                     _activationTime: fmi3Float64) -> fmi3Status
-                    => unsupported(instance, "scheduled execution; this FMU is co-simulation only");
+                    => unsupported(instance, "scheduled execution; this FMU offers co-simulation and model exchange only");
             }
         }
     };

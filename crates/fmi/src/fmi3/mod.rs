@@ -1,6 +1,7 @@
 //! The FMI 3.0 front end over [`crate::core`] (the counterpart of the Reference
-//! FMUs' `fmi3Functions.c`): co-simulation without event mode, beside the FMI
-//! 2 front end and built the same way.
+//! FMUs' `fmi3Functions.c`): co-simulation without event mode, and model
+//! exchange for a model that provides it, beside the FMI 2 front end, built the
+//! same way and sharing its version-neutral half ([`crate::core::calls`]).
 //!
 //! - [`types`]: the C types of the standard's headers.
 //! - [`functions`]: THE table of FMI 3.0 functions, from which [`states`], the
@@ -34,4 +35,12 @@ pub trait Arrays {
     /// The value reference of the independent variable (time, a Float64): the
     /// front end answers it with the instance time; it cannot be set.
     fn independent_variable() -> u32;
+
+    /// The value references of the Float64 variables that FMI 3 requires for
+    /// the event indicators (`<EventIndicator>` names a variable), in the
+    /// order of [`Model::event_indicators`](crate::Model::event_indicators):
+    /// the front end answers them from that vector. None by default.
+    fn event_indicator_variables() -> &'static [u32] {
+        &[]
+    }
 }

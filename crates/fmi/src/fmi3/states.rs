@@ -1,13 +1,16 @@
-//! The co-simulation calling sequence of FMI 3.0 (section 4.2 of the standard,
-//! without event mode): the masks the rows of the function table use, and,
-//! generated from that table, the [`Function`] enum and [`CALLING_SEQUENCE`].
+//! The calling sequences of FMI 3.0: co-simulation without event mode
+//! (section 4.2 of the standard) and model exchange (section 3.2): the masks
+//! the rows of the function table use, and, generated from that table, the
+//! [`Function`] enum and [`CALLING_SEQUENCE`].
 //!
 //! The core's states stand for FMI 3's: `StepComplete` is Step Mode;
 //! `StepFailed` is Step Mode after a discarded step (values may be read, the
-//! FMU state restored or the instance terminated, but no step made). Event
-//! Mode, Configuration Mode and the model-exchange and scheduled-execution
+//! FMU state restored or the instance terminated, but no step made);
+//! `EventMode` and `ContinuousTimeMode` are model exchange's (a co-simulation
+//! instance never enters them). Configuration Mode and the scheduled-execution
 //! states are never entered: their functions are refused as not supported.
-pub use crate::core::state::{ALIVE, Mask, State, mask};
+pub use crate::core::state::{ALIVE, ME_QUERY, ME_RUNNING, Mask, State, mask};
+use crate::emit_calling_sequence;
 
 use State::*;
 
@@ -21,58 +24,27 @@ pub const READABLE: Mask = mask(&[
     StepFailed,
     Terminated,
     Error,
+    EventMode,
+    ContinuousTimeMode,
 ]);
-/// Where variables may be written (which ones is the model's business).
-pub const WRITABLE: Mask = mask(&[Instantiated, InitializationMode, StepComplete]);
+/// Where variables may be written (which ones is the model's business: in
+/// continuous-time mode only continuous inputs).
+pub const WRITABLE: Mask = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    EventMode,
+    ContinuousTimeMode,
+]);
+/// Where the standard allows terminating (either interface).
+pub const TERMINABLE: Mask = mask(&[StepComplete, StepFailed, EventMode, ContinuousTimeMode]);
+/// The numbers of states and event indicators: known from instantiation on.
+pub const ME_COUNT: Mask = ALIVE;
 /// Functions of capabilities this FMU lacks: accepted in any live state and
 /// answered "not supported", which says more than "illegal call sequence".
 pub const UNSUPPORTED: Mask = ALIVE;
 
-/// A row of the calling-sequence table.
-pub struct Rule {
-    pub function: Function,
-    pub name: &'static str,
-    pub allowed: Mask,
-}
-
-/// From the function table: the enum of functions on an instance, and their rules.
-macro_rules! emit_calling_sequence {
-    (
-        [] without_instance { $($_free:tt)* }
-        with_instance { $( $variant:ident [$mask:expr] fn $name:ident $_args:tt -> $_ret:ty => $_target:ident $_call:tt ; )* }
-    ) => {
-        /// The FMI 3.0 functions that take an instance, in table order.
-        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-        pub enum Function {
-            $($variant,)*
-        }
-
-        /// The calling-sequence table, in [`Function`] order.
-        pub static CALLING_SEQUENCE: &[Rule] = &[
-            $(Rule { function: Function::$variant, name: stringify!($name), allowed: $mask },)*
-        ];
-    };
-}
-
 crate::fmi3_function_table!(emit_calling_sequence);
-
-impl Function {
-    pub fn rule(self) -> &'static Rule {
-        &CALLING_SEQUENCE[self as usize]
-    }
-
-    pub fn name(self) -> &'static str {
-        self.rule().name
-    }
-
-    pub fn allowed(self) -> Mask {
-        self.rule().allowed
-    }
-
-    pub fn allowed_in(self, state: State) -> bool {
-        self.allowed().contains(state)
-    }
-}
 
 #[cfg(test)]
 mod tests {
@@ -103,11 +75,45 @@ mod tests {
             allowed(Function::ExitInitializationMode),
             [InitializationMode]
         );
-        assert_eq!(allowed(Function::Terminate), [StepComplete, StepFailed]);
+        assert_eq!(
+            allowed(Function::Terminate),
+            [StepComplete, StepFailed, EventMode, ContinuousTimeMode]
+        );
         assert!(!Function::GetFloat64.allowed_in(Instantiated));
         assert!(Function::SetFloat64.allowed_in(Instantiated));
         assert!(!Function::SetFloat64.allowed_in(Terminated));
         assert!(!Function::Reset.allowed_in(Fatal));
         assert!(Function::FreeInstance.allowed_in(Fatal));
+    }
+
+    #[test]
+    fn the_model_exchange_state_machine() {
+        let allowed = |f: Function| -> Vec<State> {
+            State::ALL
+                .iter()
+                .copied()
+                .filter(|s| f.allowed_in(*s))
+                .collect()
+        };
+        assert_eq!(allowed(Function::EnterContinuousTimeMode), [EventMode]);
+        assert_eq!(allowed(Function::UpdateDiscreteStates), [EventMode]);
+        assert_eq!(
+            allowed(Function::EnterEventMode),
+            [EventMode, ContinuousTimeMode]
+        );
+        assert_eq!(allowed(Function::SetTime), [EventMode, ContinuousTimeMode]);
+        assert_eq!(
+            allowed(Function::CompletedIntegratorStep),
+            [ContinuousTimeMode]
+        );
+        assert_eq!(allowed(Function::SetContinuousStates), [ContinuousTimeMode]);
+        assert_eq!(
+            allowed(Function::GetContinuousStateDerivatives),
+            [Terminated, Error, EventMode, ContinuousTimeMode]
+        );
+        assert!(!Function::DoStep.allowed_in(EventMode));
+        assert!(Function::GetFloat64.allowed_in(ContinuousTimeMode));
+        assert!(Function::GetDirectionalDerivative.allowed_in(EventMode));
+        assert!(Function::GetNumberOfContinuousStates.allowed_in(Instantiated));
     }
 }
