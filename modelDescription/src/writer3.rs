@@ -11,8 +11,14 @@
 //! with its `<Dimension>` in place of its element rows (which FMI 2.0 keeps as
 //! scalars: an FMI 3 name `torque.bending[1]` beside the array
 //! `torque.bending` would name one value twice); the independent variable
-//! `time` (value reference 0) that FMI 3 requires; the CoSimulation flags of FMI
-//! 3; the model structure by value reference (`<Output>`, `<InitialUnknown>`).
+//! `time` (value reference 0) that FMI 3 requires; the ModelExchange and
+//! CoSimulation flags of FMI 3; `derivative` naming the state's value
+//! reference (FMI 2: its index) and `nominal` on the states (FMI 2 has only
+//! fmi2GetNominalsOfContinuousStates); the event indicator as a variable of its
+//! own (`event.cycle_sample`, FMI 3 names event indicators by value reference;
+//! FMI 2 only counts them); the model structure by value reference
+//! (`<Output>`, `<ContinuousStateDerivative>` with the same dependencies as FMI
+//! 2's `<Derivatives>`, `<InitialUnknown>`, `<EventIndicator>`).
 //!
 //! Units reach the variables through `<TypeDefinitions>`: one `<Float64Type>`
 //! per unit, named after it, and `declaredType` on each variable. The standard
@@ -23,13 +29,14 @@ use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesStart, Event};
 
 use eelswimmer::fmu::arrays::{self, ArrayVariable};
+use eelswimmer::fmu::exchange;
 use eelswimmer::fmu::variables as table;
 
 use crate::rules::{causality_str, variability_str};
 use crate::writer::{
     W, close, default_experiment, empty, log_categories, open, real, unit_definitions,
 };
-use crate::{Causality, ModelDescription, ScalarVariable, VarType, rules};
+use crate::{ModelDescription, ScalarVariable, VarType, rules};
 
 const VEC_WRITE: &str = "writing XML into a Vec<u8> cannot fail";
 
@@ -40,6 +47,23 @@ pub const CAPABILITIES_TRUE_3: &[&str] = &[
     "canGetAndSetFMUState",
     "canSerializeFMUState",
 ];
+/// The `<ModelExchange>` flags of FMI 3.0 that we claim true (the state
+/// needs fmi3CompletedIntegratorStep: heading and roll are unwrapped there).
+pub const ME_CAPABILITIES_TRUE_3: &[&str] = &[
+    "needsCompletedIntegratorStep",
+    "canGetAndSetFMUState",
+    "canSerializeFMUState",
+    "providesDirectionalDerivatives",
+];
+/// The remaining boolean ModelExchange flags of the FMI 3.0 schema.
+pub const ME_CAPABILITIES_FALSE_3: &[&str] = &[
+    "needsExecutionTool",
+    "canBeInstantiatedOnlyOncePerProcess",
+    "providesAdjointDerivatives",
+    "providesPerElementDependencies",
+    "providesEvaluateDiscreteStates",
+];
+
 /// The remaining boolean CoSimulation flags of the FMI 3.0 schema.
 pub const CAPABILITIES_FALSE_3: &[&str] = &[
     "needsExecutionTool",
@@ -62,17 +86,12 @@ pub struct Variable3 {
     pub dimension: Option<usize>,
 }
 
-/// The FMI 3 variables: the table's rows in order, each array in place of its
-/// first element and its other elements left out. The continuous states and their
-/// derivatives (causality local) belong to the FMI 2 Model Exchange interface; the
-/// FMI 3 archive is Co-Simulation only, so they are left out too.
+/// The FMI 3 variables: the table's rows in order (the Model Exchange states
+/// and derivatives included), each array in place of its first element and its
+/// other elements left out.
 pub fn variables3(md: &ModelDescription) -> Vec<Variable3> {
     let mut out = Vec::with_capacity(md.variables.len());
-    for v in md
-        .variables
-        .iter()
-        .filter(|v| v.causality != Causality::Local)
-    {
+    for v in &md.variables {
         match array_of(v.value_reference) {
             None => out.push(Variable3 {
                 variable: v.clone(),
@@ -122,17 +141,35 @@ pub fn write3(md: &ModelDescription) -> String {
         ),
     ]);
     w.write_event(Event::Start(root)).expect(VEC_WRITE);
+    if md.model_exchange.is_some() {
+        model_exchange(&mut w);
+    }
     co_simulation(&mut w);
     unit_definitions(&mut w, &md.units);
     type_definitions(&mut w, &vars);
     log_categories(&mut w, md);
     default_experiment(&mut w, md);
-    model_variables(&mut w, &vars);
-    model_structure(&mut w, &vars);
+    model_variables(&mut w, md, &vars);
+    model_structure(&mut w, md, &vars);
     close(&mut w, "fmiModelDescription");
     let mut bytes = w.into_inner();
     bytes.push(b'\n');
     String::from_utf8(bytes).expect("quick-xml writes the UTF-8 it is given")
+}
+
+fn model_exchange(w: &mut W) {
+    let mut attrs = vec![("modelIdentifier", table::MODEL_IDENTIFIER.to_owned())];
+    attrs.extend(
+        ME_CAPABILITIES_TRUE_3
+            .iter()
+            .map(|f| (*f, "true".to_owned())),
+    );
+    attrs.extend(
+        ME_CAPABILITIES_FALSE_3
+            .iter()
+            .map(|f| (*f, "false".to_owned())),
+    );
+    empty(w, "ModelExchange", &attrs);
 }
 
 fn co_simulation(w: &mut W) {
@@ -186,7 +223,7 @@ pub fn type_element3(t: VarType) -> &'static str {
     }
 }
 
-fn model_variables(w: &mut W, vars: &[Variable3]) {
+fn model_variables(w: &mut W, md: &ModelDescription, vars: &[Variable3]) {
     open(w, "ModelVariables");
     empty(
         w,
@@ -201,7 +238,7 @@ fn model_variables(w: &mut W, vars: &[Variable3]) {
         ],
     );
     for v in vars {
-        let attrs = attributes(&v.variable);
+        let attrs = attributes(md, &v.variable);
         let element = type_element3(v.variable.var_type);
         match v.dimension {
             None => empty(w, element, &attrs),
@@ -214,12 +251,46 @@ fn model_variables(w: &mut W, vars: &[Variable3]) {
             }
         }
     }
+    if md.model_exchange.is_some() {
+        empty(
+            w,
+            "Float64",
+            &[
+                ("name", arrays::EVENT_INDICATOR_NAME.to_owned()),
+                (
+                    "valueReference",
+                    arrays::EVENT_INDICATOR_VALUE_REFERENCE.to_string(),
+                ),
+                (
+                    "description",
+                    arrays::EVENT_INDICATOR_DESCRIPTION.to_owned(),
+                ),
+                ("causality", "local".to_owned()),
+                ("variability", "continuous".to_owned()),
+            ],
+        );
+    }
     close(w, "ModelVariables");
+}
+
+/// The value reference of the row with 1-based index `index` of `md`.
+fn value_reference_at(md: &ModelDescription, index: usize) -> u32 {
+    md.variables[index - 1].value_reference
+}
+
+/// The nominal of a continuous state (the one fmi3GetNominalsOfContinuousStates answers).
+fn state_nominal(md: &ModelDescription, v: &ScalarVariable) -> Option<f64> {
+    let first = exchange::FIRST_STATE;
+    let is_state = md.variables.iter().any(|d| {
+        d.derivative
+            .is_some_and(|i| value_reference_at(md, i) == v.value_reference)
+    });
+    is_state.then(|| exchange::nominal((v.value_reference - first) as usize))
 }
 
 /// Common attributes, then the type's, in schema order. Only floats have a
 /// unit (through their declared type); Boolean has no bounds.
-fn attributes(v: &ScalarVariable) -> Vec<(&'static str, String)> {
+fn attributes(md: &ModelDescription, v: &ScalarVariable) -> Vec<(&'static str, String)> {
     let mut attrs = vec![
         ("name", v.name.clone()),
         ("valueReference", v.value_reference.to_string()),
@@ -244,22 +315,47 @@ fn attributes(v: &ScalarVariable) -> Vec<(&'static str, String)> {
         attrs.extend(v.min.map(|x| ("min", value(x))));
         attrs.extend(v.max.map(|x| ("max", value(x))));
     }
+    attrs.extend(state_nominal(md, v).map(|x| ("nominal", real(x))));
     attrs.extend(v.start.map(|x| ("start", value(x))));
+    attrs.extend(
+        v.derivative
+            .map(|i| ("derivative", value_reference_at(md, i).to_string())),
+    );
     attrs
 }
 
-/// Outputs and initial unknowns by value reference, in ModelVariables order
-/// (the FMI 2 rules of which variables they are, applied to the FMI 3 list).
-fn model_structure(w: &mut W, vars: &[Variable3]) {
+/// The model structure by value reference: outputs, the state derivatives
+/// with the dependencies of the FMI 2 description (`fmu::exchange`, as value
+/// references), initial unknowns (the FMI 2 rules applied to the FMI 3 list:
+/// outputs, states and derivatives) and the event indicator.
+fn model_structure(w: &mut W, md: &ModelDescription, vars: &[Variable3]) {
     let scalars: Vec<ScalarVariable> = vars.iter().map(|v| v.variable.clone()).collect();
     open(w, "ModelStructure");
     for i in rules::output_indices(&scalars) {
         let vr = scalars[i - 1].value_reference.to_string();
         empty(w, "Output", &[("valueReference", vr)]);
     }
+    for d in &md.derivatives {
+        let mut attrs = vec![(
+            "valueReference",
+            value_reference_at(md, d.index).to_string(),
+        )];
+        if let Some(deps) = &d.dependencies {
+            let refs: Vec<String> = deps
+                .iter()
+                .map(|&i| value_reference_at(md, i).to_string())
+                .collect();
+            attrs.push(("dependencies", refs.join(" ")));
+        }
+        empty(w, "ContinuousStateDerivative", &attrs);
+    }
     for i in rules::initial_unknown_indices(&scalars) {
         let vr = scalars[i - 1].value_reference.to_string();
         empty(w, "InitialUnknown", &[("valueReference", vr)]);
+    }
+    if md.model_exchange.is_some() {
+        let vr = arrays::EVENT_INDICATOR_VALUE_REFERENCE.to_string();
+        empty(w, "EventIndicator", &[("valueReference", vr)]);
     }
     close(w, "ModelStructure");
 }
@@ -284,17 +380,13 @@ mod tests {
             ["torque.bending", "torque.pitch_bending", "torque.torsion"]
         );
         assert!(arrays.iter().all(|a| a.dimension == Some(9)));
-        let locals = md
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Local)
-            .count();
-        assert!(locals > 0, "the Model Exchange states are in the table");
-        assert_eq!(vars.len(), md.variables.len() - locals - 3 * 9 + 3);
-        assert!(
-            vars.iter()
-                .all(|v| v.variable.causality != Causality::Local)
-        );
+        let locals = |list: &mut dyn Iterator<Item = &ScalarVariable>| {
+            list.filter(|v| v.causality == Causality::Local).count()
+        };
+        let table_locals = locals(&mut md.variables.iter());
+        assert_eq!(table_locals, 2 * exchange::STATES, "states and derivatives");
+        assert_eq!(locals(&mut vars.iter().map(|v| &v.variable)), table_locals);
+        assert_eq!(vars.len(), md.variables.len() - 3 * 9 + 3);
         assert!(
             !vars
                 .iter()
@@ -320,5 +412,49 @@ mod tests {
         assert!(xml.contains(r#"canGetAndSetFMUState="true""#));
         assert!(xml.contains(r#"<Output valueReference="500"/>"#));
         assert!(xml.contains(r#"<InitialUnknown valueReference="502"/>"#));
+        assert!(xml.contains(r#"<ModelExchange modelIdentifier="EelSwimmer""#));
+        assert!(xml.contains(r#"<EventIndicator valueReference="600"/>"#));
+    }
+
+    /// Every state derivative names its state by value reference, in state
+    /// order, and carries FMI 2's dependencies translated to value references.
+    #[test]
+    fn derivatives_name_their_states_and_keep_the_fmi2_dependencies() {
+        let xml = model_description3_xml();
+        let md = ModelDescription::of_fmu();
+        for i in 0..exchange::STATES {
+            let (state, derivative) = (
+                exchange::FIRST_STATE + i as u32,
+                exchange::FIRST_DERIVATIVE + i as u32,
+            );
+            let needle = format!(r#"valueReference="{derivative}""#);
+            let line = xml
+                .lines()
+                .find(|l| l.contains("<Float64") && l.contains(&needle))
+                .expect("a derivative variable");
+            assert!(line.contains(&format!(r#"derivative="{state}""#)), "{line}");
+            let mut deps = exchange::derivative_dependencies(i);
+            deps.sort_unstable();
+            let text: Vec<String> = deps.iter().map(u32::to_string).collect();
+            let structure = format!(
+                r#"<ContinuousStateDerivative valueReference="{derivative}" dependencies="{}"/>"#,
+                text.join(" ")
+            );
+            assert!(xml.contains(&structure), "{structure}");
+        }
+        assert_eq!(
+            xml.matches("<ContinuousStateDerivative").count(),
+            md.derivatives.len()
+        );
+        // In state order: the order of these elements is the state vector's.
+        let order: Vec<String> = xml
+            .lines()
+            .filter(|l| l.contains("<ContinuousStateDerivative"))
+            .filter_map(|l| l.split('"').nth(1).map(str::to_owned))
+            .collect();
+        let expected: Vec<String> = (0..exchange::STATES)
+            .map(|i| (exchange::FIRST_DERIVATIVE + i as u32).to_string())
+            .collect();
+        assert_eq!(order, expected);
     }
 }
