@@ -2,7 +2,9 @@
 //! (`target/fmu/fmi3/EelSwimmer.fmu`, or `$EELSWIMMER_FMU3`), loaded with the
 //! importer binding `fmi_importer::fmi3` as a master would: the co-simulation
 //! state machine, get/set of scalars and arrays, FMU state get/set/serialise,
-//! the refusals, and the same numbers as the FMI 2 archive.
+//! the refusals, and the same numbers as the FMI 2 archive; model exchange:
+//! its state machine, the same derivatives and directional derivatives as FMI
+//! 2's model exchange bit for bit, and its FMU states.
 #![allow(non_snake_case)]
 
 mod common;
@@ -114,6 +116,34 @@ impl Fmu {
             )
         };
         (c, log)
+    }
+
+    fn try_new_me(token: &CStr) -> (fmi3Instance, Box<Log>) {
+        let log: Box<Log> = Box::default();
+        // SAFETY: valid strings and callback; the log outlives the instance.
+        let c = unsafe {
+            (lib().fmi3InstantiateModelExchange)(
+                c"me".as_ptr(),
+                token.as_ptr(),
+                null(),
+                0,
+                0,
+                &*log as *const Log as *mut c_void,
+                Some(record),
+            )
+        };
+        (c, log)
+    }
+
+    /// A model-exchange instance, instantiated.
+    fn new_me() -> Fmu {
+        let (c, log) = Fmu::try_new_me(&token());
+        assert!(
+            !c.is_null(),
+            "instantiation failed: {:?}",
+            log.lock().unwrap()
+        );
+        Fmu { c, log }
     }
 
     fn new() -> Fmu {
@@ -257,21 +287,14 @@ fn version_and_refused_instantiations() {
     assert!(c.is_null());
     assert!(log.lock().unwrap()[0].contains("eventModeUsed = true is not supported"));
 
+    let (me, log) = Fmu::try_new_me(c"{not-ours}");
+    assert!(me.is_null());
+    assert!(log.lock().unwrap()[0].contains("fmi3InstantiateModelExchange: instantiationToken"));
+
     let log: Box<Log> = Box::default();
     let env = &*log as *const Log as *mut c_void;
     let t = token();
-    // SAFETY: valid strings and callback; the log outlives the calls.
-    let me = unsafe {
-        (lib().fmi3InstantiateModelExchange)(
-            c"m".as_ptr(),
-            t.as_ptr(),
-            null(),
-            0,
-            0,
-            env,
-            Some(record),
-        )
-    };
+    // SAFETY: valid strings and callback; the log outlives the call.
     let se = unsafe {
         (lib().fmi3InstantiateScheduledExecution)(
             c"s".as_ptr(),
@@ -286,10 +309,9 @@ fn version_and_refused_instantiations() {
             None,
         )
     };
-    assert!(me.is_null() && se.is_null());
+    assert!(se.is_null());
     let log = log.lock().unwrap();
-    assert!(log[0].contains("fmi3InstantiateModelExchange: not supported (model exchange"));
-    assert!(log[1].contains("fmi3InstantiateScheduledExecution: not supported"));
+    assert!(log[0].contains("fmi3InstantiateScheduledExecution: not supported"));
 }
 
 #[test]
@@ -352,7 +374,8 @@ fn capabilities_we_lack_are_refused_with_a_message() {
     let mut x = [0.0f64; 4];
     let refused: Vec<(&str, fmi3Status)> = unsafe {
         vec![
-            ("event mode", (l.fmi3EnterEventMode)(c)),
+            // Event mode is model exchange's only (eventModeUsed = false in co-simulation).
+            ("model exchange", (l.fmi3EnterEventMode)(c)),
             ("event mode", (l.fmi3EnterStepMode)(c)),
             ("configuration mode", (l.fmi3EnterConfigurationMode)(c)),
             (
@@ -590,4 +613,344 @@ fn debug_logging_switches_declared_categories_and_refuses_others() {
     );
     assert_eq!(f.get64(&[0], 1).0, OK);
     assert_eq!(f.last_message(), "logCalls: fmi3GetFloat64");
+}
+
+// ---------------------------------------------------------------------------
+// Model exchange
+// ---------------------------------------------------------------------------
+
+use eelswimmer::fmu::exchange::{FIRST_DERIVATIVE, FIRST_STATE, STATES};
+
+/// The value reference FMI 3 gives the event indicator.
+const EVENT_INDICATOR: u32 = eelswimmer::fmu::arrays::EVENT_INDICATOR_VALUE_REFERENCE;
+
+/// The out-arguments of fmi3UpdateDiscreteStates.
+#[derive(Debug, Default, PartialEq)]
+struct Update {
+    need_update: u8,
+    terminate: u8,
+    nominals_changed: u8,
+    values_changed: u8,
+    next_time_defined: u8,
+    next_time: f64,
+}
+
+impl Fmu {
+    fn update(&self) -> (fmi3Status, Update) {
+        let mut u = Update::default();
+        let status = unsafe {
+            (lib().fmi3UpdateDiscreteStates)(
+                self.c,
+                &mut u.need_update,
+                &mut u.terminate,
+                &mut u.nominals_changed,
+                &mut u.values_changed,
+                &mut u.next_time_defined,
+                &mut u.next_time,
+            )
+        };
+        (status, u)
+    }
+
+    /// Initialised from 0 and in continuous-time mode, as fmpy leaves it.
+    fn continuous() -> Fmu {
+        let f = Fmu::new_me();
+        assert_eq!(f.enter_init(0.0, None), OK);
+        assert_eq!(unsafe { (lib().fmi3ExitInitializationMode)(f.c) }, OK);
+        assert_eq!(f.update(), (OK, Update::default()));
+        assert_eq!(unsafe { (lib().fmi3EnterContinuousTimeMode)(f.c) }, OK);
+        f
+    }
+
+    fn vector(
+        &self,
+        get: unsafe extern "C" fn(fmi3Instance, *mut f64, usize) -> fmi3Status,
+        n: usize,
+    ) -> (fmi3Status, Vec<f64>) {
+        let mut v = vec![f64::NAN; n];
+        (unsafe { get(self.c, v.as_mut_ptr(), n) }, v)
+    }
+
+    fn x(&self) -> Vec<f64> {
+        let (s, x) = self.vector(lib().fmi3GetContinuousStates, STATES);
+        assert_eq!(s, OK, "{:?}", self.messages());
+        x
+    }
+
+    fn dx(&self) -> Vec<f64> {
+        let (s, dx) = self.vector(lib().fmi3GetContinuousStateDerivatives, STATES);
+        assert_eq!(s, OK, "{:?}", self.messages());
+        dx
+    }
+
+    fn set_x(&self, x: &[f64]) -> fmi3Status {
+        unsafe { (lib().fmi3SetContinuousStates)(self.c, x.as_ptr(), x.len()) }
+    }
+
+    fn set_time(&self, t: f64) -> fmi3Status {
+        unsafe { (lib().fmi3SetTime)(self.c, t) }
+    }
+
+    fn completed(&self) -> (fmi3Status, u8, u8) {
+        let (mut enter, mut terminate) = (9u8, 9u8);
+        let s =
+            unsafe { (lib().fmi3CompletedIntegratorStep)(self.c, 1, &mut enter, &mut terminate) };
+        (s, enter, terminate)
+    }
+
+    fn directional(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+    ) -> (fmi3Status, Vec<f64>) {
+        let mut out = vec![f64::NAN; unknowns.len()];
+        let s = unsafe {
+            (lib().fmi3GetDirectionalDerivative)(
+                self.c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                knowns.as_ptr(),
+                knowns.len(),
+                seed.as_ptr(),
+                seed.len(),
+                out.as_mut_ptr(),
+                out.len(),
+            )
+        };
+        (s, out)
+    }
+
+    fn count(&self, get: unsafe extern "C" fn(fmi3Instance, *mut usize) -> fmi3Status) -> usize {
+        let mut n = usize::MAX;
+        assert_eq!(unsafe { get(self.c, &mut n) }, OK, "{:?}", self.messages());
+        n
+    }
+
+    /// Explicit Euler over `steps` steps of `h` from `t0`, with the event
+    /// handling of a master (event mode when the indicator changes sign).
+    fn euler(&self, t0: f64, steps: usize, h: f64) -> usize {
+        let mut events = 0;
+        let mut z = self.vector(lib().fmi3GetEventIndicators, 1).1[0];
+        for k in 1..=steps {
+            let (x, dx) = (self.x(), self.dx());
+            let next: Vec<f64> = x.iter().zip(&dx).map(|(x, d)| x + h * d).collect();
+            assert_eq!(self.set_time(t0 + k as f64 * h), OK);
+            assert_eq!(self.set_x(&next), OK, "{:?}", self.messages());
+            let (s, enter, _) = self.completed();
+            assert_eq!((s, enter), (OK, 0));
+            let z_now = self.vector(lib().fmi3GetEventIndicators, 1).1[0];
+            if (z < 0.0) != (z_now < 0.0) {
+                events += 1;
+                assert_eq!(unsafe { (lib().fmi3EnterEventMode)(self.c) }, OK);
+                assert_eq!(self.update().0, OK);
+                assert_eq!(unsafe { (lib().fmi3EnterContinuousTimeMode)(self.c) }, OK);
+            }
+            z = self.vector(lib().fmi3GetEventIndicators, 1).1[0];
+        }
+        events
+    }
+}
+
+/// An illegal call: fmi3Error, logged with the function's name, and nothing changed.
+fn illegal(f: &Fmu, status: fmi3Status, name: &str) {
+    assert_eq!(status, ERROR, "{name}");
+    assert!(
+        f.messages()
+            .iter()
+            .any(|m| m.contains("illegal call sequence") && m.contains(name)),
+        "{name}: {:?}",
+        f.messages()
+    );
+    f.log.lock().unwrap().clear();
+}
+
+#[test]
+fn the_model_exchange_state_machine_is_enforced_and_illegal_calls_leave_the_instance_usable() {
+    let f = Fmu::new_me();
+    // Counts are known from instantiation on.
+    assert_eq!(f.count(lib().fmi3GetNumberOfContinuousStates), STATES);
+    assert_eq!(f.count(lib().fmi3GetNumberOfEventIndicators), 1);
+    // Instantiated: no ME call but the counts.
+    illegal(
+        &f,
+        unsafe { (lib().fmi3EnterContinuousTimeMode)(f.c) },
+        "fmi3EnterContinuousTimeMode",
+    );
+    illegal(&f, f.set_time(0.5), "fmi3SetTime");
+    illegal(
+        &f,
+        f.vector(lib().fmi3GetContinuousStates, STATES).0,
+        "fmi3GetContinuousStates",
+    );
+    assert_eq!(f.enter_init(0.0, None), OK);
+    illegal(&f, f.update().0, "fmi3UpdateDiscreteStates");
+    assert_eq!(unsafe { (lib().fmi3ExitInitializationMode)(f.c) }, OK);
+    // Event mode: no DoStep, no SetContinuousStates, no CompletedIntegratorStep.
+    let (mut e, mut t, mut r, mut last) = (0u8, 0u8, 0u8, 0.0);
+    illegal(
+        &f,
+        unsafe { (lib().fmi3DoStep)(f.c, 0.0, 0.01, 0, &mut e, &mut t, &mut r, &mut last) },
+        "fmi3DoStep",
+    );
+    let x0 = f.x();
+    illegal(&f, f.set_x(&x0), "fmi3SetContinuousStates");
+    illegal(&f, f.completed().0, "fmi3CompletedIntegratorStep");
+    assert_eq!(f.update(), (OK, Update::default()));
+    assert_eq!(unsafe { (lib().fmi3EnterContinuousTimeMode)(f.c) }, OK);
+    // Continuous-time mode: no event update, no re-entry into initialisation.
+    illegal(&f, f.update().0, "fmi3UpdateDiscreteStates");
+    illegal(&f, f.enter_init(0.0, None), "fmi3EnterInitializationMode");
+    // Still usable: the derivatives of the unchanged state are the same.
+    let dx = f.dx();
+    assert_eq!(f.set_x(&x0), OK);
+    assert_eq!(bits(&f.dx()), bits(&dx));
+    // A wrong length names the argument and changes nothing.
+    assert_eq!(f.set_x(&x0[..3]), ERROR);
+    assert!(f.last_message().contains("nx = 3, but the model has 45"));
+    assert_eq!(bits(&f.x()), bits(&x0));
+    // Time and event indicator read as variables.
+    assert_eq!(f.set_time(0.25), OK);
+    let (s, v) = f.get64(&[0, EVENT_INDICATOR], 2);
+    let z = f.vector(lib().fmi3GetEventIndicators, 1).1;
+    assert_eq!((s, v[0], v[1].to_bits()), (OK, 0.25, z[0].to_bits()));
+    assert_eq!(unsafe { (lib().fmi3EnterEventMode)(f.c) }, OK);
+    assert_eq!(unsafe { (lib().fmi3Terminate)(f.c) }, OK);
+    let (s, _) = f.vector(lib().fmi3GetContinuousStateDerivatives, STATES);
+    assert_eq!(s, OK, "derivatives may be read after termination");
+}
+
+#[test]
+fn a_co_simulation_instance_refuses_model_exchange_by_name() {
+    let f = Fmu::stepping();
+    let s = f.vector(lib().fmi3GetContinuousStates, STATES).0;
+    assert_eq!(s, ERROR);
+    assert!(f.last_message().contains(
+        "fmi3GetContinuousStates: not supported (model exchange; this instance is co-simulation)"
+    ));
+    assert_eq!(unsafe { (lib().fmi3EnterEventMode)(f.c) }, ERROR);
+    f.run(0, 3);
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+/// An FMI 2 model-exchange instance of the FMI 2 archive, initialised, in
+/// continuous-time mode.
+fn fmi2_me() -> common::Instance {
+    let log = Box::new(common::Log::default());
+    let callbacks = common::callbacks_for(&log);
+    let c = common::instantiate_raw(
+        Some("me2"),
+        common::MODEL_EXCHANGE,
+        Some(common::guid()),
+        Some(&callbacks),
+        false,
+    );
+    assert!(!c.is_null(), "{}", log.dump());
+    let inst = common::Instance { c, log };
+    assert_eq!(inst.setup(0.0, None), common::OK);
+    assert_eq!(inst.enter_init(), common::OK);
+    assert_eq!(inst.exit_init(), common::OK);
+    let mut info = fmi_importer::fmi2::fmi2EventInfo::default();
+    let api = common::api();
+    assert_eq!(
+        unsafe { (api.fmi2NewDiscreteStates)(inst.c, &mut info) },
+        common::OK
+    );
+    assert_eq!(
+        unsafe { (api.fmi2EnterContinuousTimeMode)(inst.c) },
+        common::OK
+    );
+    inst
+}
+
+#[test]
+fn derivatives_and_directional_derivatives_equal_fmi2_bit_for_bit() {
+    let f3 = Fmu::continuous();
+    let f2 = fmi2_me();
+    let api = common::api();
+    // The same state, moved off the start so that every term is non-zero.
+    let mut x = f3.x();
+    for (i, xi) in x.iter_mut().enumerate() {
+        *xi += 1e-3 * ((i * 7919) % 13) as f64 / 13.0;
+    }
+    for (t, h) in [(0.0, 0.0), (0.37, 0.0)] {
+        let _ = h;
+        assert_eq!(f3.set_time(t), OK);
+        assert_eq!(unsafe { (api.fmi2SetTime)(f2.c, t) }, common::OK);
+        assert_eq!(f3.set_x(&x), OK);
+        assert_eq!(
+            unsafe { (api.fmi2SetContinuousStates)(f2.c, x.as_ptr(), x.len()) },
+            common::OK
+        );
+        let mut dx2 = vec![0.0; STATES];
+        assert_eq!(
+            unsafe { (api.fmi2GetDerivatives)(f2.c, dx2.as_mut_ptr(), STATES) },
+            common::OK
+        );
+        assert_eq!(bits(&f3.dx()), bits(&dx2), "t = {t}");
+        // Every column of the Jacobian of the derivatives over states and inputs.
+        let unknowns: Vec<u32> = (0..STATES as u32).map(|i| FIRST_DERIVATIVE + i).collect();
+        let inputs: Vec<u32> = variables::variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Input && v.var_type == VarType::Real)
+            .map(|v| v.value_reference)
+            .collect();
+        let knowns = (0..STATES as u32).map(|i| FIRST_STATE + i).chain(inputs);
+        for known in knowns {
+            let (s3, d3) = f3.directional(&unknowns, &[known], &[1.0]);
+            assert_eq!(s3, OK, "{:?}", f3.messages());
+            let mut d2 = vec![0.0; STATES];
+            let s2 = unsafe {
+                (api.fmi2GetDirectionalDerivative)(
+                    f2.c,
+                    unknowns.as_ptr(),
+                    unknowns.len(),
+                    &known,
+                    1,
+                    [1.0].as_ptr(),
+                    d2.as_mut_ptr(),
+                )
+            };
+            assert_eq!(s2, common::OK);
+            assert_eq!(bits(&d3), bits(&d2), "column of {known}");
+        }
+    }
+    // Lengths that do not match the value references are refused by name.
+    let (s, _) = f3.directional(&[FIRST_DERIVATIVE], &[FIRST_STATE, FIRST_STATE + 1], &[1.0]);
+    assert_eq!(s, ERROR);
+    assert!(f3.last_message().contains("nSeed = 1"));
+}
+
+#[test]
+fn an_fmu_state_taken_in_continuous_time_restores_and_serialises_bit_for_bit() {
+    let f = Fmu::continuous();
+    let h = 1e-3;
+    f.euler(0.0, 200, h);
+    let mut saved = get_state(&f);
+    let events = f.euler(200.0 * h, 400, h);
+    assert!(events > 0, "the run crosses cycle samples");
+    let (x_ref, out_ref) = (bits(&f.x()), f.outputs());
+    // Restored in place, in event mode meanwhile: back to continuous time.
+    assert_eq!(unsafe { (lib().fmi3EnterEventMode)(f.c) }, OK);
+    assert_eq!(unsafe { (lib().fmi3SetFMUState)(f.c, saved) }, OK);
+    assert_eq!(f.get64(&[0], 1).1, [200.0 * h]);
+    assert_eq!(f.euler(200.0 * h, 400, h), events);
+    assert_eq!(
+        (bits(&f.x()), f.outputs()),
+        (x_ref.clone(), out_ref.clone())
+    );
+    // Serialised, then deserialised into a fresh ME instance.
+    let bytes = serialize(&f, saved);
+    let g = Fmu::new_me();
+    let mut restored = null_mut();
+    let status =
+        unsafe { (lib().fmi3DeserializeFMUState)(g.c, bytes.as_ptr(), bytes.len(), &mut restored) };
+    assert_eq!(status, OK);
+    assert_eq!(unsafe { (lib().fmi3SetFMUState)(g.c, restored) }, OK);
+    assert_eq!(g.euler(200.0 * h, 400, h), events);
+    assert_eq!((bits(&g.x()), g.outputs()), (x_ref, out_ref));
+    assert_eq!(unsafe { (lib().fmi3FreeFMUState)(f.c, &mut saved) }, OK);
 }
