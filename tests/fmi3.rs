@@ -954,3 +954,180 @@ fn an_fmu_state_taken_in_continuous_time_restores_and_serialises_bit_for_bit() {
     assert_eq!((bits(&g.x()), g.outputs()), (x_ref, out_ref));
     assert_eq!(unsafe { (lib().fmi3FreeFMUState)(f.c, &mut saved) }, OK);
 }
+
+/// The model-exchange states an importer can reach (FMI 3.0 section 3.2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum MeState {
+    Instantiated,
+    Initialization,
+    Event,
+    ContinuousTime,
+    Terminated,
+}
+
+const ME_STATES: [MeState; 5] = [
+    MeState::Instantiated,
+    MeState::Initialization,
+    MeState::Event,
+    MeState::ContinuousTime,
+    MeState::Terminated,
+];
+
+fn me_in(state: MeState) -> Fmu {
+    let f = Fmu::new_me();
+    let ok = |s: fmi3Status| assert_eq!(s, OK, "driving to {state:?}: {:?}", f.messages());
+    if state != MeState::Instantiated {
+        ok(f.enter_init(0.0, None));
+    }
+    if matches!(
+        state,
+        MeState::Event | MeState::ContinuousTime | MeState::Terminated
+    ) {
+        ok(unsafe { (lib().fmi3ExitInitializationMode)(f.c) });
+    }
+    if state == MeState::ContinuousTime {
+        ok(f.update().0);
+        ok(unsafe { (lib().fmi3EnterContinuousTimeMode)(f.c) });
+    }
+    if state == MeState::Terminated {
+        ok(unsafe { (lib().fmi3Terminate)(f.c) });
+    }
+    f.log.lock().unwrap().clear();
+    f
+}
+
+/// One row: the function's C name, a call of it, and the states in which the
+/// standard allows it, written here from the standard's state machine, not
+/// from the FMU's table. One deliberate difference: the standard also allows
+/// the four state-vector getters in Initialization Mode; this FMU builds its
+/// state vector when initialisation is left, so it refuses them there, as
+/// its FMI 2 interface does (fmi2 has no such call in Initialization Mode).
+type Call = fn(&Fmu) -> fmi3Status;
+
+fn me_rows() -> Vec<(&'static str, Call, &'static [MeState])> {
+    use MeState::*;
+    const RUNNING: &[MeState] = &[Event, ContinuousTime];
+    const QUERY: &[MeState] = &[Event, ContinuousTime, Terminated];
+    const READ: &[MeState] = &[Initialization, Event, ContinuousTime, Terminated];
+    vec![
+        (
+            "fmi3EnterInitializationMode",
+            |f| f.enter_init(0.0, None),
+            &[Instantiated],
+        ),
+        (
+            "fmi3ExitInitializationMode",
+            |f| unsafe { (lib().fmi3ExitInitializationMode)(f.c) },
+            &[Initialization],
+        ),
+        (
+            "fmi3EnterEventMode",
+            |f| unsafe { (lib().fmi3EnterEventMode)(f.c) },
+            RUNNING,
+        ),
+        ("fmi3UpdateDiscreteStates", |f| f.update().0, &[Event]),
+        (
+            "fmi3EnterContinuousTimeMode",
+            |f| unsafe { (lib().fmi3EnterContinuousTimeMode)(f.c) },
+            &[Event],
+        ),
+        (
+            "fmi3CompletedIntegratorStep",
+            |f| f.completed().0,
+            &[ContinuousTime],
+        ),
+        ("fmi3SetTime", |f| f.set_time(0.0), RUNNING),
+        (
+            "fmi3SetContinuousStates",
+            |f| f.set_x(&[0.0; STATES]),
+            &[ContinuousTime],
+        ),
+        (
+            "fmi3GetContinuousStates",
+            |f| f.vector(lib().fmi3GetContinuousStates, STATES).0,
+            QUERY,
+        ),
+        (
+            "fmi3GetContinuousStateDerivatives",
+            |f| f.vector(lib().fmi3GetContinuousStateDerivatives, STATES).0,
+            QUERY,
+        ),
+        (
+            "fmi3GetEventIndicators",
+            |f| f.vector(lib().fmi3GetEventIndicators, 1).0,
+            QUERY,
+        ),
+        (
+            "fmi3GetNominalsOfContinuousStates",
+            |f| f.vector(lib().fmi3GetNominalsOfContinuousStates, STATES).0,
+            QUERY,
+        ),
+        (
+            "fmi3GetNumberOfContinuousStates",
+            |f| {
+                let mut n = 0;
+                unsafe { (lib().fmi3GetNumberOfContinuousStates)(f.c, &mut n) }
+            },
+            &ME_STATES,
+        ),
+        (
+            "fmi3GetNumberOfEventIndicators",
+            |f| {
+                let mut n = 0;
+                unsafe { (lib().fmi3GetNumberOfEventIndicators)(f.c, &mut n) }
+            },
+            &ME_STATES,
+        ),
+        ("fmi3GetFloat64", |f| f.get64(&[vr("head.x")], 1).0, READ),
+        (
+            "fmi3GetDirectionalDerivative",
+            |f| f.directional(&[FIRST_DERIVATIVE], &[FIRST_STATE], &[1.0]).0,
+            READ,
+        ),
+        (
+            "fmi3SetFloat64",
+            |f| f.set64(&[vr("gait.turn_curvature")], &[0.1]),
+            &[Instantiated, Initialization, Event, ContinuousTime],
+        ),
+        ("fmi3DoStep", |f| f.step(0.0, STEP).0, &[]),
+        (
+            "fmi3Terminate",
+            |f| unsafe { (lib().fmi3Terminate)(f.c) },
+            RUNNING,
+        ),
+        (
+            "fmi3Reset",
+            |f| unsafe { (lib().fmi3Reset)(f.c) },
+            &ME_STATES,
+        ),
+    ]
+}
+
+#[test]
+fn every_model_exchange_function_in_every_state_answers_as_the_standard_says() {
+    let mut checked = 0;
+    for state in ME_STATES {
+        for (name, call, allowed) in me_rows() {
+            let f = me_in(state);
+            let status = call(&f);
+            if allowed.contains(&state) {
+                assert_eq!(status, OK, "{name} in {state:?}: {:?}", f.messages());
+            } else {
+                assert_eq!(status, ERROR, "{name} in {state:?}");
+                assert!(
+                    f.messages()
+                        .iter()
+                        .any(|m| m.contains("illegal call sequence") && m.contains(name)),
+                    "{name} in {state:?}: {:?}",
+                    f.messages()
+                );
+                // Refused, and still usable: the counts are always answered.
+                let mut n = 0;
+                let s = unsafe { (lib().fmi3GetNumberOfContinuousStates)(f.c, &mut n) };
+                assert_eq!((s, n), (OK, STATES));
+            }
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 5 * 20);
+}
