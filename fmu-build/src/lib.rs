@@ -4,7 +4,7 @@
 //! - [`archive`]: the reproducible zip.
 //! - [`docs`]: documentation/index.html from the variable table.
 //! - [`runner`]: loads a packaged FMU and drives it through the C API.
-//! - [`fmi3`]: the FMI 3.0 archive beside it (`fmi3/EelSwimmer.fmu`), same library.
+//! - [`fmi3`]: the FMI 3.0 archive beside it (`fmi3/EelSwimmer.fmu`), same libraries.
 //! - [`icon`], [`evidence`]: model.png and the reference results inside the FMU;
 //!   [`osp`], [`cross_check`]: the OSP model description and the cross-check folder
 //!   beside it (docs/evidence.md).
@@ -34,11 +34,16 @@ pub fn default_fmu_path() -> PathBuf {
 /// documentation both come from the variable table; the reference results are
 /// recorded by running the FMU packaged without them (same library, same results).
 pub fn fmu_bytes(shared_library: &[u8]) -> Result<Vec<u8>, String> {
-    fmu_bytes_for(&[Library {
+    fmu_bytes_for(&host_library(shared_library))
+}
+
+/// The host's linux64 library alone, as a platform list.
+fn host_library(shared_library: &[u8]) -> [Library; 1] {
+    [Library {
         platform: Platform::Linux64,
         linkage: Linkage::Host,
         bytes: shared_library.to_vec(),
-    }])
+    }]
 }
 
 /// The .fmu bytes for the libraries of several platforms (linux64 first); the
@@ -80,24 +85,25 @@ pub fn default_fmu3_path() -> PathBuf {
 pub fn build_and_package(out: &Path) -> Result<Vec<u8>, String> {
     let so_path = cdylib::build_release_cdylib()?;
     let so = std::fs::read(&so_path).map_err(|e| format!("{}: {e}", so_path.display()))?;
-    write_fmu(out, fmu_bytes(&so)?, &so)
+    let libraries = host_library(&so);
+    write_fmu(out, fmu_bytes_for(&libraries)?, &libraries)
 }
 
 /// Builds the selected platforms' libraries and writes the .fmu to `out`; returns its bytes.
 pub fn build_and_package_for(out: &Path, selection: &Selection) -> Result<Vec<u8>, String> {
     let libraries = targets::build(selection)?;
     let fmu = fmu_bytes_for(&libraries)?;
-    write_fmu(out, fmu, &libraries[0].bytes)
+    write_fmu(out, fmu, &libraries)
 }
 
-/// Writes the FMI 2.0 .fmu, the FMI 3.0 one beside it (linux64 library `so`) and the
-/// OSP model description.
-fn write_fmu(out: &Path, fmu: Vec<u8>, so: &[u8]) -> Result<Vec<u8>, String> {
+/// Writes the FMI 2.0 .fmu, the FMI 3.0 one beside it (the same `libraries`,
+/// under FMI 3's folder names) and the OSP model description.
+fn write_fmu(out: &Path, fmu: Vec<u8>, libraries: &[Library]) -> Result<Vec<u8>, String> {
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
     std::fs::write(out, &fmu).map_err(|e| format!("{}: {e}", out.display()))?;
-    fmi3::write(&fmi3::path_beside(out), so)?;
+    fmi3::write(&fmi3::path_beside(out), libraries)?;
     let osp = out.with_file_name(osp::FILE_NAME);
     std::fs::write(
         &osp,

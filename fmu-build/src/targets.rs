@@ -82,6 +82,27 @@ impl Platform {
         format!("binaries/{}/EelSwimmer.{}", self.name(), self.extension())
     }
 
+    /// The folders of the FMI 3.0 archive (`<arch>-<os>`, FMI 3.0 section
+    /// 2.5.1.1) that hold this library: the same build serves both archives.
+    /// FMI 3 has no folder for a universal macOS library, so the one universal
+    /// build goes into both of its architectures' folders.
+    pub fn fmi3_folders(self) -> &'static [&'static str] {
+        match self {
+            Platform::Linux64 => &["x86_64-linux"],
+            Platform::Win64 => &["x86_64-windows"],
+            Platform::Aarch64Linux => &["aarch64-linux"],
+            Platform::Darwin64 => &["aarch64-darwin", "x86_64-darwin"],
+        }
+    }
+
+    /// The library's paths inside the FMI 3.0 .fmu.
+    pub fn fmi3_entries(self) -> Vec<String> {
+        self.fmi3_folders()
+            .iter()
+            .map(|folder| format!("binaries/{folder}/EelSwimmer.{}", self.extension()))
+            .collect()
+    }
+
     /// The platform's row in the FMU's documentation: what runs it and how it was tested.
     fn documentation(self, how: Linkage) -> &'static str {
         match (self, how) {
@@ -385,18 +406,29 @@ fn build_darwin_universal() -> Result<PathBuf, String> {
     Ok(universal)
 }
 
-/// The documentation's Platforms section: exactly the libraries in the archive.
+/// The documentation's Platforms section of the FMI 2.0 archive: exactly the
+/// libraries in it.
 pub fn platforms_html(libraries: &[Library]) -> String {
+    platforms_table(libraries, |p| vec![p.entry()])
+}
+
+/// The same for the FMI 3.0 archive, under its folder names.
+pub fn platforms_html3(libraries: &[Library]) -> String {
+    platforms_table(libraries, Platform::fmi3_entries)
+}
+
+fn platforms_table(libraries: &[Library], entries: impl Fn(Platform) -> Vec<String>) -> String {
     let mut html = String::from(
         "<h2>Platforms</h2>\n<table>\n<tr><th>folder</th><th>library</th><th>runs on</th></tr>\n",
     );
     for lib in libraries {
-        html.push_str(&format!(
-            "<tr><td><code>binaries/{}</code></td><td><code>{}</code></td><td>{}</td></tr>\n",
-            lib.platform.name(),
-            lib.entry(),
-            lib.platform.documentation(lib.linkage)
-        ));
+        for entry in entries(lib.platform) {
+            let folder = entry.rsplit_once('/').map_or(entry.as_str(), |(f, _)| f);
+            html.push_str(&format!(
+                "<tr><td><code>{folder}</code></td><td><code>{entry}</code></td><td>{}</td></tr>\n",
+                lib.platform.documentation(lib.linkage)
+            ));
+        }
     }
     html.push_str("</table>\n");
     html
@@ -441,5 +473,20 @@ mod tests {
             ]
         );
         assert_eq!(Platform::Linux64.entry(), crate::archive::SO_ENTRY);
+        let fmi3: Vec<String> = Platform::ALL
+            .iter()
+            .flat_map(|p| p.fmi3_entries())
+            .collect();
+        assert_eq!(
+            fmi3,
+            [
+                "binaries/x86_64-linux/EelSwimmer.so",
+                "binaries/x86_64-windows/EelSwimmer.dll",
+                "binaries/aarch64-linux/EelSwimmer.so",
+                "binaries/aarch64-darwin/EelSwimmer.dylib",
+                "binaries/x86_64-darwin/EelSwimmer.dylib",
+            ]
+        );
+        assert_eq!(Platform::Linux64.fmi3_entries(), [crate::fmi3::SO_ENTRY]);
     }
 }

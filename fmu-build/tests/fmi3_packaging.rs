@@ -1,7 +1,10 @@
-//! The FMI 3.0 archive: reproducible bytes, its layout, the same library as the
-//! FMI 2.0 archive and its documentation page (without the FMI 2 platforms table).
+//! The FMI 3.0 archive: reproducible bytes, its layout, the same libraries as
+//! the FMI 2.0 archive under FMI 3's platform folders, and its documentation
+//! page listing exactly those (packaging only: the other platforms' libraries
+//! here are stand-in bytes; tests/cross/run.sh runs the real ones).
 use fmu_build::archive::{listing, read_entry};
 use fmu_build::fmi3::{DOC_ENTRY, ENTRIES, ICON_ENTRY, SO_ENTRY, XML_ENTRY, fmu3_bytes};
+use fmu_build::targets::{Library, Linkage, Platform};
 use model_description::model_description3_xml;
 
 fn shared_library() -> Vec<u8> {
@@ -9,11 +12,24 @@ fn shared_library() -> Vec<u8> {
     std::fs::read(path).expect("built library is readable")
 }
 
+fn library(platform: Platform, bytes: Vec<u8>) -> Library {
+    Library {
+        platform,
+        linkage: Linkage::Pinned,
+        bytes,
+    }
+}
+
 #[test]
 fn the_fmi3_archive_is_reproducible_and_laid_out_for_fmi3() {
     let so = shared_library();
-    let fmu = fmu3_bytes(&so).unwrap();
-    assert_eq!(fmu, fmu3_bytes(&so).unwrap(), "same inputs, same bytes");
+    let libraries = [library(Platform::Linux64, so.clone())];
+    let fmu = fmu3_bytes(&libraries).unwrap();
+    assert_eq!(
+        fmu,
+        fmu3_bytes(&libraries).unwrap(),
+        "same inputs, same bytes"
+    );
     let entries = listing(&fmu).unwrap();
     let names: Vec<&str> = entries.iter().map(|(n, _, _)| n.as_str()).collect();
     assert_eq!(names, ENTRIES);
@@ -30,9 +46,65 @@ fn the_fmi3_archive_is_reproducible_and_laid_out_for_fmi3() {
         read_entry(&fmu, ICON_ENTRY).unwrap(),
         fmu_build::icon::model_png()
     );
-    // The FMI 2 page without its platforms table, whose folder names are FMI 2's.
-    let page = fmu_build::docs::index_html(&model_description::ModelDescription::of_fmu());
-    assert_eq!(read_entry(&fmu, DOC_ENTRY).unwrap(), page.into_bytes());
+    // The FMI 2 page with the platforms under their FMI 3 folder names.
+    let page = String::from_utf8(read_entry(&fmu, DOC_ENTRY).unwrap()).unwrap();
+    assert!(page.contains("<code>binaries/x86_64-linux/EelSwimmer.so</code>"));
+    assert!(!page.contains("binaries/linux64"));
+}
+
+#[test]
+fn every_platform_goes_to_its_fmi3_folder_after_linux64_and_the_page_lists_exactly_them() {
+    let stand_in = |p: Platform| format!("library for {}", p.name()).into_bytes();
+    let libraries: Vec<Library> = Platform::ALL
+        .iter()
+        .map(|&p| library(p, stand_in(p)))
+        .collect();
+    let fmu = fmu3_bytes(&libraries).unwrap();
+    let entries = listing(&fmu).unwrap();
+    let names: Vec<&str> = entries.iter().map(|(n, _, _)| n.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            XML_ENTRY,
+            "binaries/x86_64-linux/EelSwimmer.so",
+            "binaries/x86_64-windows/EelSwimmer.dll",
+            "binaries/aarch64-linux/EelSwimmer.so",
+            "binaries/aarch64-darwin/EelSwimmer.dylib",
+            "binaries/x86_64-darwin/EelSwimmer.dylib",
+            DOC_ENTRY,
+            ICON_ENTRY,
+        ]
+    );
+    for (name, _, mode) in &entries {
+        let expected = if name.starts_with("binaries/") {
+            0o755
+        } else {
+            0o644
+        };
+        assert_eq!(mode.map(|m| m & 0o777), Some(expected), "{name}");
+    }
+    // Each library is the one built for its platform (the universal macOS one twice).
+    assert_eq!(
+        read_entry(&fmu, "binaries/x86_64-windows/EelSwimmer.dll").unwrap(),
+        stand_in(Platform::Win64)
+    );
+    assert_eq!(
+        read_entry(&fmu, "binaries/aarch64-linux/EelSwimmer.so").unwrap(),
+        stand_in(Platform::Aarch64Linux)
+    );
+    assert_eq!(
+        read_entry(&fmu, "binaries/x86_64-darwin/EelSwimmer.dylib").unwrap(),
+        read_entry(&fmu, "binaries/aarch64-darwin/EelSwimmer.dylib").unwrap()
+    );
+    let page = String::from_utf8(read_entry(&fmu, DOC_ENTRY).unwrap()).unwrap();
+    for name in &names[1..6] {
+        assert!(page.contains(&format!("<code>{name}</code>")), "{name}");
+    }
+    // A subset lists only its own.
+    let two = fmu3_bytes(&libraries[..2]).unwrap();
+    let page = String::from_utf8(read_entry(&two, DOC_ENTRY).unwrap()).unwrap();
+    assert!(page.contains("x86_64-windows") && !page.contains("aarch64-linux"));
+    assert!(fmu3_bytes(&libraries[1..]).is_err(), "linux64 comes first");
 }
 
 #[test]

@@ -32,11 +32,27 @@ def md3(fmu3_path):
     return read_model_description(fmu3_path)
 
 
-def test_archive_layout_uses_fmi3_platform_names_and_carries_the_icon(fmu3_path):
+# FMI 2.0 folder -> FMI 3.0 folders of the same library (fmu-build/src/targets.rs).
+FMI3_FOLDERS = {"linux64": ["x86_64-linux"], "win64": ["x86_64-windows"],
+                "aarch64-linux": ["aarch64-linux"], "darwin64": ["aarch64-darwin", "x86_64-darwin"]}
+
+
+def test_archive_layout_uses_fmi3_platform_names_and_carries_the_icon(fmu_path, fmu3_path):
+    """Every library of the FMI 2 archive is in the FMI 3 archive, byte for byte, under
+    its FMI 3 folder(s): one build per platform serves both archives."""
+    with zipfile.ZipFile(fmu_path) as z2:
+        libraries2 = {n.split("/")[1]: z2.read(n) for n in z2.namelist() if n.startswith("binaries/")}
+    expected = []
+    for folder2 in libraries2:
+        for folder3 in FMI3_FOLDERS[folder2]:
+            suffix = {"win64": "dll", "darwin64": "dylib"}.get(folder2, "so")
+            expected.append((f"binaries/{folder3}/EelSwimmer.{suffix}", libraries2[folder2]))
     with zipfile.ZipFile(fmu3_path) as z:
         names = z.namelist()
-        assert names == ["modelDescription.xml", "binaries/x86_64-linux/EelSwimmer.so",
-                         "documentation/index.html", "terminalsAndIcons/icon.png"]
+        assert names == (["modelDescription.xml"] + [n for n, _ in expected]
+                         + ["documentation/index.html", "terminalsAndIcons/icon.png"])
+        for name, library in expected:
+            assert z.read(name) == library, name
         assert z.read("terminalsAndIcons/icon.png")[:8] == b"\x89PNG\r\n\x1a\n"
 
 
