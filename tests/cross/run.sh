@@ -8,12 +8,18 @@
 #      runs the default experiment and a rollback on linux64 (natively), win64
 #      (wine64) and aarch64-linux (qemu-aarch64); compare.py then requires every
 #      output of every platform to be bit-identical to linux64's, and prints the
-#      largest difference in ulp of each variable that is not.
+#      largest difference in ulp of each variable that is not;
+#   3. the FMI 3 archive (target/fmu/fmi3/EelSwimmer.fmu): the same libraries
+#      under FMI 3's folders (x86_64-linux, x86_64-windows, aarch64-linux,
+#      aarch64-darwin, x86_64-darwin), and driver3.c, the FMI 3.0 Co-Simulation
+#      driver, runs the same experiment and rollback on the three runnable
+#      platforms; compare.py holds each against the FMI 2 linux64 run.
 # Needs scripts/install-cross-tools.sh run once on the machine.
-#   tests/cross/run.sh [FMU]
+#   tests/cross/run.sh [FMU [FMI3_FMU]]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 fmu=${1:-target/fmu/EelSwimmer.fmu}
+fmu3=${2:-$(dirname "$fmu")/fmi3/$(basename "$fmu")}
 glibc_baseline=2.17
 tools="${EELSWIMMER_TOOLS:-$HOME/.cache/eelswimmer-tools}"
 work=$(mktemp -d)
@@ -124,4 +130,62 @@ for run in linux64 win64 aarch64-linux; do
     grep '^rollback' "$work/$run.txt" | sed "s/^/tests\/cross: $run: /"
 done
 python3 tests/cross/compare.py "$work/linux64.txt" "$work/win64.txt" "$work/aarch64-linux.txt"
-echo "tests/cross/run.sh: all platforms passed"
+
+# The FMI 3 archive: its libraries (by folder), token and outputs (type:vr:name:count).
+mkdir -p "$work/fmi3"
+python3 - "$fmu3" "$work/fmi3" <<'PY'
+import sys, zipfile
+import xml.etree.ElementTree as ET
+fmu, work = sys.argv[1], sys.argv[2]
+with zipfile.ZipFile(fmu) as z:
+    names = z.namelist()
+    for name in names:
+        if name.startswith("binaries/"):
+            platform, library = name.split("/")[1:3]
+            with open(f"{work}/{platform}-{library}", "wb") as out:
+                out.write(z.read(name))
+    root = ET.fromstring(z.read("modelDescription.xml"))
+with open(f"{work}/platforms", "w") as out:
+    out.write(" ".join(n.split("/")[1] for n in names if n.startswith("binaries/")) + "\n")
+open(f"{work}/token", "w").write(root.get("instantiationToken"))
+kinds = {"Float64": "F", "Int32": "I", "Boolean": "B"}
+with open(f"{work}/outputs", "w") as out:
+    for v in root.find("ModelVariables"):
+        if v.get("causality") == "output":
+            dims = [int(d.get("start")) for d in v.findall("Dimension")]
+            out.write(f"{kinds[v.tag]}:{v.get('valueReference')}:{v.get('name')}:{dims[0] if dims else 1}\n")
+PY
+read -r -a platforms3 <"$work/fmi3/platforms"
+token=$(cat "$work/fmi3/token")
+mapfile -t outputs3 <"$work/fmi3/outputs"
+echo "tests/cross: $fmu3 holds ${platforms3[*]}"
+if [[ ${platforms3[*]} != "x86_64-linux x86_64-windows aarch64-linux aarch64-darwin x86_64-darwin" ]]; then
+    echo "tests/cross: FAIL: the FMI 3 archive lacks platforms (built with --targets or --no-cross?)" >&2
+    exit 1
+fi
+# One build per platform serves both archives.
+for pair in linux64-EelSwimmer.so:x86_64-linux-EelSwimmer.so win64-EelSwimmer.dll:x86_64-windows-EelSwimmer.dll \
+    aarch64-linux-EelSwimmer.so:aarch64-linux-EelSwimmer.so darwin64-EelSwimmer.dylib:aarch64-darwin-EelSwimmer.dylib \
+    darwin64-EelSwimmer.dylib:x86_64-darwin-EelSwimmer.dylib; do
+    cmp "$work/${pair%%:*}" "$work/fmi3/${pair##*:}"
+done
+echo "tests/cross: the FMI 3 archive's libraries are the FMI 2 archive's, byte for byte"
+
+gcc "${cflags[@]}" -o "$work/driver3-linux" tests/cross/driver3.c -ldl
+mkdir -p "$work/win64-fmi3"
+x86_64-w64-mingw32-gcc "${cflags[@]}" -o "$work/win64-fmi3/driver3.exe" tests/cross/driver3.c
+cp "$work/fmi3/x86_64-windows-EelSwimmer.dll" "$work/win64-fmi3/EelSwimmer.dll"
+cp "$work/win64/bcryptprimitives.dll" "$work/win64-fmi3/"
+aarch64-linux-gnu-gcc "${cflags[@]}" -o "$work/driver3-aarch64-linux" tests/cross/driver3.c -ldl
+"$work/driver3-linux" "$work/fmi3/x86_64-linux-EelSwimmer.so" "$token" "${outputs3[@]}" >"$work/fmi3-x86_64-linux.txt"
+qemu-aarch64 -L /usr/aarch64-linux-gnu "$work/driver3-aarch64-linux" \
+    "$work/fmi3/aarch64-linux-EelSwimmer.so" "$token" "${outputs3[@]}" >"$work/fmi3-aarch64-linux.txt"
+(cd "$work/win64-fmi3" && /usr/lib/wine/wine64 driver3.exe EelSwimmer.dll "$token" "${outputs3[@]}") >"$work/fmi3-x86_64-windows.txt"
+for run in fmi3-x86_64-linux fmi3-x86_64-windows fmi3-aarch64-linux; do
+    grep '^rollback' "$work/$run.txt" | sed "s/^/tests\/cross: $run: /"
+done
+# Against the FMI 2 run: the same values (array elements under their FMI 2
+# names) and the same serialised state.
+python3 tests/cross/compare.py "$work/linux64.txt" "$work/fmi3-x86_64-linux.txt" \
+    "$work/fmi3-x86_64-windows.txt" "$work/fmi3-aarch64-linux.txt"
+echo "tests/cross/run.sh: all platforms passed, FMI 2 and FMI 3"
