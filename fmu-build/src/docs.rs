@@ -98,7 +98,8 @@ body corkscrews forward on a straight mean path, its roll held by the ballast.</
 
 <h2>How to drive it</h2>
 <ul>
-<li>FMI 2.0 Co-Simulation, modelIdentifier <code>{id}</code>, GUID <code>{guid}</code>.
+<li>Co-Simulation or Model Exchange (see Interfaces), modelIdentifier <code>{id}</code>,
+GUID (FMI 3.0: instantiationToken) <code>{guid}</code>.
 Default experiment: start {start} s, stop {stop} s, communication step {step} s.</li>
 <li>Parameters (causality <code>parameter</code>) are set after instantiation and
 during initialisation; the <code>tunable</code> ones may also change at communication

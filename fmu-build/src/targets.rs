@@ -406,15 +406,30 @@ fn build_darwin_universal() -> Result<PathBuf, String> {
     Ok(universal)
 }
 
-/// The documentation's Platforms section of the FMI 2.0 archive: exactly the
-/// libraries in it.
+/// The interfaces of each archive and how they are tested (the same text in
+/// both archives' pages, so a reader of either knows of the other).
+const INTERFACES_HTML: &str = "<h2>Interfaces</h2>\n<ul>\n\
+<li><code>EelSwimmer.fmu</code>: FMI 2.0 Co-Simulation and Model Exchange (45 continuous \
+states, one event indicator, exact directional derivatives), one binary per platform. \
+Tested with fmpy (Co-Simulation; Model Exchange with CVode and Euler), libcosim and \
+fmi-sim (Co-Simulation), and the project's C and Rust importers.</li>\n\
+<li><code>fmi3/EelSwimmer.fmu</code>: FMI 3.0 Co-Simulation and Model Exchange from the same \
+binaries (each exports the <code>fmi2...</code> and the <code>fmi3...</code> functions), \
+under FMI 3.0's platform folders, with <code>torque.*</code> as arrays and the event \
+indicator as the variable <code>event.cycle_sample</code>. Tested with fmpy (Co-Simulation; \
+Model Exchange with CVode and Euler, the same numbers as FMI 2 Model Exchange), the \
+project's Rust importer and, for Co-Simulation, its C importer on every runnable platform \
+(bit-identical to FMI 2). fmi-sim 0.7.0 cannot read FMI 3 array variables.</li>\n</ul>\n";
+
+/// The documentation's Interfaces and Platforms sections of the FMI 2.0
+/// archive: exactly the libraries in it.
 pub fn platforms_html(libraries: &[Library]) -> String {
-    platforms_table(libraries, |p| vec![p.entry()])
+    INTERFACES_HTML.to_owned() + &platforms_table(libraries, |p| vec![p.entry()])
 }
 
 /// The same for the FMI 3.0 archive, under its folder names.
 pub fn platforms_html3(libraries: &[Library]) -> String {
-    platforms_table(libraries, Platform::fmi3_entries)
+    INTERFACES_HTML.to_owned() + &platforms_table(libraries, Platform::fmi3_entries)
 }
 
 fn platforms_table(libraries: &[Library], entries: impl Fn(Platform) -> Vec<String>) -> String {

@@ -1,7 +1,9 @@
 //! The emitter of the `extern "C"` symbols, shared by the front ends: given
 //! `[version Model]` and a function table's rows, one symbol per row with the
 //! standard's signature, forwarding to `$crate::version::api::target::<Model>`
-//! (rows on an instance pass their `Function` first). Used by
+//! (rows on an instance pass their `Function` first), its answer converted into
+//! the C return type (the shared functions of `core::entries` answer the core's
+//! `Status`). Used by
 //! [`export_fmi2!`](crate::export_fmi2) and [`export_fmi3!`](crate::export_fmi3).
 
 #[doc(hidden)]
@@ -23,7 +25,7 @@ macro_rules! emit_exports {
             pub unsafe extern "C" fn $fname($($farg: $fty),*) -> $fret {
                 // SAFETY: the importer's arguments, forwarded unchanged under the
                 // standard's contract (the safety contract of `fmi_core::fmiN::api`).
-                unsafe { $crate::$version::api::$ftarget::<$model>($($fe),*) }
+                unsafe { $crate::$version::api::$ftarget::<$model>($($fe),*) }.into()
             }
         )*
         $(
@@ -34,6 +36,7 @@ macro_rules! emit_exports {
                 unsafe {
                     $crate::$version::api::$target::<$model>($crate::$version::Function::$variant, $($e),*)
                 }
+                .into()
             }
         )*
     };

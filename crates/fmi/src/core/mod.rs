@@ -12,10 +12,13 @@
 //! - [`boundary`]: the C-boundary guard: instance pointers, panics, re-entry.
 //! - [`calls`]: the bodies of the C functions that FMI 2 and FMI 3 share
 //!   (guard and mask check, FMU states, model-exchange vectors).
+//! - [`entries`]: the C functions whose signatures FMI 2 and FMI 3 share,
+//!   written once for both tables.
 //! - `exports`: the emitter of the `extern "C"` symbols from a function table.
 pub mod blob;
 pub mod boundary;
 pub mod calls;
+pub mod entries;
 mod exports;
 pub mod instance;
 pub mod logger;

@@ -88,7 +88,11 @@ pub const ME_QUERY: Mask = mask(&[EventMode, ContinuousTimeMode, Terminated, Err
 /// From a front end's function table: the enum of its functions on an
 /// instance and their calling-sequence rules ([`Function`] and
 /// `CALLING_SEQUENCE` in the invoking module, whose `Function::allowed` the
-/// guard checks). Invoked as `crate::fmiN_function_table!(emit_calling_sequence)`.
+/// guard checks), and `Function` as the shared functions' [`Entry`] (with the
+/// invoking module's `STATE_NAMES`). Invoked as
+/// `crate::fmiN_function_table!(emit_calling_sequence)`.
+///
+/// [`Entry`]: crate::core::entries::Entry
 #[doc(hidden)]
 #[macro_export]
 macro_rules! emit_calling_sequence {
@@ -113,6 +117,18 @@ macro_rules! emit_calling_sequence {
         pub static CALLING_SEQUENCE: &[Rule] = &[
             $(Rule { function: Function::$variant, name: stringify!($name), allowed: $mask },)*
         ];
+
+        impl $crate::core::entries::Entry for Function {
+            fn name(self) -> &'static str {
+                Function::name(self)
+            }
+            fn allowed(self) -> Mask {
+                Function::allowed(self)
+            }
+            fn state_names(self) -> $crate::core::calls::StateNames {
+                STATE_NAMES
+            }
+        }
 
         impl Function {
             pub fn rule(self) -> &'static Rule {

@@ -18,7 +18,13 @@ use super::states::Function;
 use super::types::fmi2Status::{self, *};
 use super::types::*;
 use crate::core::boundary::{self, slice, slice_mut, string};
-use crate::core::calls::{self, StateNames};
+use crate::core::calls;
+pub use crate::core::entries::{
+    deserialize_fmu_state, enter_continuous_time_mode, enter_event_mode, exit_initialization_mode,
+    free_fmu_state, free_instance, get_continuous_states, get_derivatives, get_event_indicators,
+    get_fmu_state, get_nominals_of_continuous_states, reset, serialize_fmu_state,
+    serialized_fmu_state_size, set_continuous_states, set_fmu_state, set_time, terminate,
+};
 use crate::core::instance::Instance;
 use crate::core::logger::{Category, LogSink, Logger};
 use crate::core::model::{CoSimulation, ValueType};
@@ -57,12 +63,6 @@ unsafe fn guarded_me<M: CoSimulation>(
 fn null_argument<M: CoSimulation>(instance: &Instance<M>, name: &str) -> Status {
     calls::null_argument(instance, name)
 }
-
-/// The FMI 2 names in FMU-state messages.
-const STATE_NAMES: StateNames = StateNames {
-    state: "FMUstate",
-    size_function: "fmi2SerializedFMUstateSize",
-};
 
 // ---------------------------------------------------------------------------
 // Without an instance
@@ -146,20 +146,6 @@ pub unsafe fn instantiate<M: CoSimulation>(
 // Instance lifetime
 // ---------------------------------------------------------------------------
 
-/// Frees the instance if the calling sequence allows it (always, short of a
-/// call still running on it, see [`boundary::free`]).
-///
-/// # Safety
-/// Module contract; `c` is not used afterwards.
-pub unsafe fn free_instance<M: CoSimulation>(function: Function, c: fmi2Component) {
-    // SAFETY: module contract.
-    let status = unsafe { guarded::<M>(function, c, |inst| inst.free()) };
-    if status == fmi2OK {
-        // SAFETY: module contract; `c` is not used afterwards.
-        unsafe { boundary::free::<M>(c) }
-    }
-}
-
 /// # Safety
 /// Module contract; `categories` NULL or `n` valid strings.
 pub unsafe fn set_debug_logging<M: CoSimulation>(
@@ -201,30 +187,6 @@ pub unsafe fn enter_initialization_mode<M: CoSimulation>(
 ) -> fmi2Status {
     // SAFETY: module contract.
     unsafe { guarded::<M>(function, c, Instance::enter_initialization_mode) }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn exit_initialization_mode<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe { guarded::<M>(function, c, Instance::exit_initialization_mode) }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn terminate<M: CoSimulation>(function: Function, c: fmi2Component) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe { guarded::<M>(function, c, Instance::terminate) }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn reset<M: CoSimulation>(function: Function, c: fmi2Component) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe { guarded::<M>(function, c, Instance::reset) }
 }
 
 // ---------------------------------------------------------------------------
@@ -469,102 +431,6 @@ pub unsafe fn get_directional_derivative<M: CoSimulation>(
 // FMU state
 // ---------------------------------------------------------------------------
 
-/// # Safety
-/// Module contract; `state` NULL or valid for reading and writing.
-pub unsafe fn get_fmu_state<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded::<M>(function, c, |inst| {
-            calls::get_fmu_state(inst, STATE_NAMES, state)
-        })
-    }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn set_fmu_state<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    state: fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: module contract; the handle is looked up, never dereferenced.
-    unsafe {
-        guarded::<M>(function, c, |inst| {
-            calls::set_fmu_state(inst, STATE_NAMES, state)
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `state` NULL or valid for reading and writing.
-pub unsafe fn free_fmu_state<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded::<M>(function, c, |inst| {
-            calls::free_fmu_state(inst, STATE_NAMES, state)
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `size` NULL or valid for writing.
-pub unsafe fn serialized_fmu_state_size<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    state: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded::<M>(function, c, |inst| {
-            calls::serialized_fmu_state_size(inst, STATE_NAMES, state, size)
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `bytes` NULL or `size` writable bytes.
-pub unsafe fn serialize_fmu_state<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    state: fmi2FMUstate,
-    bytes: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status {
-    // SAFETY: module contract (fmi2Byte is a C char, the size of a byte).
-    unsafe {
-        guarded::<M>(function, c, |inst| {
-            calls::serialize_fmu_state(inst, STATE_NAMES, state, bytes.cast::<u8>(), size)
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `bytes` NULL or `size` readable bytes; `state` NULL or
-/// valid for reading and writing.
-pub unsafe fn deserialize_fmu_state<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    bytes: *const fmi2Byte,
-    size: usize,
-    state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: module contract (fmi2Byte is a C char, the size of a byte).
-    unsafe {
-        guarded::<M>(function, c, |inst| {
-            calls::deserialize_fmu_state(inst, STATE_NAMES, bytes.cast::<u8>(), size, state)
-        })
-    }
-}
-
 // ---------------------------------------------------------------------------
 // Co-simulation
 // ---------------------------------------------------------------------------
@@ -714,26 +580,6 @@ pub unsafe fn unsupported<M: CoSimulation>(
 // Model exchange
 // ---------------------------------------------------------------------------
 
-/// # Safety
-/// Module contract.
-pub unsafe fn enter_event_mode<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe { guarded_me::<M>(function, c, Instance::enter_event_mode) }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn enter_continuous_time_mode<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe { guarded_me::<M>(function, c, Instance::enter_continuous_time_mode) }
-}
-
 fn boolean(b: bool) -> fmi2Boolean {
     if b { FMI2_TRUE } else { FMI2_FALSE }
 }
@@ -801,127 +647,5 @@ pub unsafe fn completed_integrator_step<M: CoSimulation>(
                 Err(status) => status,
             }
         })
-    }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn set_time<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    time: fmi2Real,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe { guarded_me::<M>(function, c, |inst| inst.set_time(time)) }
-}
-
-/// # Safety
-/// Module contract; `x` NULL or `nx` elements.
-pub unsafe fn set_continuous_states<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    x: *const fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded_me::<M>(function, c, |inst| {
-            calls::set_continuous_states(inst, x, nx, "x[]")
-        })
-    }
-}
-
-/// A getter of a model-exchange vector: `n` values written through `out`.
-///
-/// # Safety
-/// Module contract; `out` NULL or `n` writable elements.
-unsafe fn vector_getter<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    out: *mut fmi2Real,
-    n: usize,
-    name: &str,
-    get: fn(&mut Instance<M>, &mut [f64]) -> Status,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded_me::<M>(function, c, |inst| {
-            calls::vector_getter(inst, out, n, name, get)
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `derivatives` NULL or `nx` elements.
-pub unsafe fn get_derivatives<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    derivatives: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        vector_getter::<M>(
-            function,
-            c,
-            derivatives,
-            nx,
-            "derivatives[]",
-            Instance::derivatives,
-        )
-    }
-}
-
-/// # Safety
-/// Module contract; `indicators` NULL or `ni` elements.
-pub unsafe fn get_event_indicators<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    indicators: *mut fmi2Real,
-    ni: usize,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        vector_getter::<M>(
-            function,
-            c,
-            indicators,
-            ni,
-            "eventIndicators[]",
-            Instance::event_indicators,
-        )
-    }
-}
-
-/// # Safety
-/// Module contract; `x` NULL or `nx` elements.
-pub unsafe fn get_continuous_states<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    x: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { vector_getter::<M>(function, c, x, nx, "x[]", Instance::continuous_states) }
-}
-
-/// # Safety
-/// Module contract; `nominals` NULL or `nx` elements.
-pub unsafe fn get_nominals_of_continuous_states<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    nominals: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        vector_getter::<M>(
-            function,
-            c,
-            nominals,
-            nx,
-            "x_nominal[]",
-            Instance::nominals_of_continuous_states,
-        )
     }
 }

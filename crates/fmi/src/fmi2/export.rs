@@ -14,6 +14,7 @@ macro_rules! export_fmi2 {
                 non_snake_case,
                 clippy::missing_safety_doc,
                 clippy::unused_unit,
+                clippy::useless_conversion,
                 unused_unsafe
             )]
             use super::*;

@@ -39,6 +39,12 @@ pub const TERMINABLE: Mask = mask(&[
     ContinuousTimeMode,
 ]);
 
+/// The standard's names in FMU-state messages.
+const STATE_NAMES: crate::core::calls::StateNames = crate::core::calls::StateNames {
+    state: "FMUstate",
+    size_function: "fmi2SerializedFMUstateSize",
+};
+
 crate::fmi2_function_table!(emit_calling_sequence);
 
 #[cfg(test)]

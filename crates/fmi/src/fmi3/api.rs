@@ -19,7 +19,13 @@ use super::logger::Fmi3Sink;
 use super::states::Function;
 use super::types::*;
 use crate::core::boundary::{self, slice, slice_mut, string};
-use crate::core::calls::{self, StateNames};
+use crate::core::calls;
+pub use crate::core::entries::{
+    deserialize_fmu_state, enter_continuous_time_mode, enter_event_mode, exit_initialization_mode,
+    free_fmu_state, free_instance, get_continuous_states, get_derivatives, get_event_indicators,
+    get_fmu_state, get_nominals_of_continuous_states, reset, serialize_fmu_state,
+    serialized_fmu_state_size, set_continuous_states, set_fmu_state, set_time, terminate,
+};
 use crate::core::instance::Instance;
 use crate::core::logger::{Category, LogSink, Logger};
 use crate::core::model::{CoSimulation, ValueType};
@@ -61,12 +67,6 @@ unsafe fn guarded_me<M: Fmi3Model>(
 }
 
 use calls::null_argument;
-
-/// The FMI 3 names in FMU-state messages.
-const STATE_NAMES: StateNames = StateNames {
-    state: "FMUState",
-    size_function: "fmi3SerializedFMUStateSize",
-};
 
 /// The scalar value references behind `refs` (array variables expanded).
 fn expand<M: Arrays>(refs: &[u32]) -> Vec<u32> {
@@ -239,17 +239,6 @@ pub unsafe fn refuse_instantiation<M: Fmi3Model>(
 // ---------------------------------------------------------------------------
 
 /// # Safety
-/// Module contract; `instance` is not used afterwards.
-pub unsafe fn free_instance<M: Fmi3Model>(function: Function, instance: fmi3Instance) {
-    // SAFETY: module contract.
-    let status = unsafe { guarded::<M>(function, instance, |inst| inst.free()) };
-    if status == fmi3Status::fmi3OK {
-        // SAFETY: module contract; `instance` is not used afterwards.
-        unsafe { boundary::free::<M>(instance) }
-    }
-}
-
-/// # Safety
 /// Module contract; `categories` NULL or `n` valid strings.
 pub unsafe fn set_debug_logging<M: Fmi3Model>(
     function: Function,
@@ -290,30 +279,6 @@ pub unsafe fn enter_initialization_mode<M: Fmi3Model>(
             }
         })
     }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn exit_initialization_mode<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe { guarded::<M>(function, instance, Instance::exit_initialization_mode) }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn terminate<M: Fmi3Model>(function: Function, instance: fmi3Instance) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe { guarded::<M>(function, instance, Instance::terminate) }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn reset<M: Fmi3Model>(function: Function, instance: fmi3Instance) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe { guarded::<M>(function, instance, Instance::reset) }
 }
 
 // ---------------------------------------------------------------------------
@@ -674,102 +639,6 @@ pub unsafe fn get_directional_derivative<M: Fmi3Model>(
 // FMU state
 // ---------------------------------------------------------------------------
 
-/// # Safety
-/// Module contract; `state` NULL or valid for reading and writing.
-pub unsafe fn get_fmu_state<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-    state: *mut fmi3FMUState,
-) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded::<M>(function, instance, |inst| {
-            calls::get_fmu_state(inst, STATE_NAMES, state)
-        })
-    }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn set_fmu_state<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-    state: fmi3FMUState,
-) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded::<M>(function, instance, |inst| {
-            calls::set_fmu_state(inst, STATE_NAMES, state)
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `state` NULL or valid for reading and writing.
-pub unsafe fn free_fmu_state<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-    state: *mut fmi3FMUState,
-) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded::<M>(function, instance, |inst| {
-            calls::free_fmu_state(inst, STATE_NAMES, state)
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `size` NULL or valid for writing.
-pub unsafe fn serialized_fmu_state_size<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-    state: fmi3FMUState,
-    size: *mut usize,
-) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded::<M>(function, instance, |inst| {
-            calls::serialized_fmu_state_size(inst, STATE_NAMES, state, size)
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `bytes` NULL or `size` writable bytes.
-pub unsafe fn serialize_fmu_state<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-    state: fmi3FMUState,
-    bytes: *mut fmi3Byte,
-    size: usize,
-) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded::<M>(function, instance, |inst| {
-            calls::serialize_fmu_state(inst, STATE_NAMES, state, bytes, size)
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `bytes` NULL or `size` readable bytes; `state` NULL or
-/// valid for reading and writing.
-pub unsafe fn deserialize_fmu_state<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-    bytes: *const fmi3Byte,
-    size: usize,
-    state: *mut fmi3FMUState,
-) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded::<M>(function, instance, |inst| {
-            calls::deserialize_fmu_state(inst, STATE_NAMES, bytes, size, state)
-        })
-    }
-}
-
 // ---------------------------------------------------------------------------
 // Co-simulation
 // ---------------------------------------------------------------------------
@@ -836,26 +705,6 @@ pub unsafe fn unsupported<M: Fmi3Model>(
 // ---------------------------------------------------------------------------
 // Model exchange (FMI 3.0 section 3)
 // ---------------------------------------------------------------------------
-
-/// # Safety
-/// Module contract.
-pub unsafe fn enter_event_mode<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe { guarded_me::<M>(function, instance, Instance::enter_event_mode) }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn enter_continuous_time_mode<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe { guarded_me::<M>(function, instance, Instance::enter_continuous_time_mode) }
-}
 
 fn boolean(b: bool) -> fmi3Boolean {
     if b { FMI3_TRUE } else { FMI3_FALSE }
@@ -946,137 +795,6 @@ pub unsafe fn completed_integrator_step<M: Fmi3Model>(
                 Err(status) => status,
             }
         })
-    }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn set_time<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-    time: fmi3Float64,
-) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe { guarded_me::<M>(function, instance, |inst| inst.set_time(time)) }
-}
-
-/// # Safety
-/// Module contract; `x` NULL or `nx` elements.
-pub unsafe fn set_continuous_states<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-    x: *const fmi3Float64,
-    nx: usize,
-) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded_me::<M>(function, instance, |inst| {
-            calls::set_continuous_states(inst, x, nx, "continuousStates[]")
-        })
-    }
-}
-
-/// A getter of a model-exchange vector: `n` values written through `out`.
-///
-/// # Safety
-/// Module contract; `out` NULL or `n` writable elements.
-unsafe fn vector_getter<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-    out: *mut fmi3Float64,
-    n: usize,
-    name: &str,
-    get: fn(&mut Instance<M>, &mut [f64]) -> Status,
-) -> fmi3Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded_me::<M>(function, instance, |inst| {
-            calls::vector_getter(inst, out, n, name, get)
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `derivatives` NULL or `nx` elements.
-pub unsafe fn get_continuous_state_derivatives<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-    derivatives: *mut fmi3Float64,
-    nx: usize,
-) -> fmi3Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        vector_getter::<M>(
-            function,
-            instance,
-            derivatives,
-            nx,
-            "derivatives[]",
-            Instance::derivatives,
-        )
-    }
-}
-
-/// # Safety
-/// Module contract; `indicators` NULL or `ni` elements.
-pub unsafe fn get_event_indicators<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-    indicators: *mut fmi3Float64,
-    ni: usize,
-) -> fmi3Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        vector_getter::<M>(
-            function,
-            instance,
-            indicators,
-            ni,
-            "eventIndicators[]",
-            Instance::event_indicators,
-        )
-    }
-}
-
-/// # Safety
-/// Module contract; `x` NULL or `nx` elements.
-pub unsafe fn get_continuous_states<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-    x: *mut fmi3Float64,
-    nx: usize,
-) -> fmi3Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        vector_getter::<M>(
-            function,
-            instance,
-            x,
-            nx,
-            "continuousStates[]",
-            Instance::continuous_states,
-        )
-    }
-}
-
-/// # Safety
-/// Module contract; `nominals` NULL or `nx` elements.
-pub unsafe fn get_nominals_of_continuous_states<M: Fmi3Model>(
-    function: Function,
-    instance: fmi3Instance,
-    nominals: *mut fmi3Float64,
-    nx: usize,
-) -> fmi3Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        vector_getter::<M>(
-            function,
-            instance,
-            nominals,
-            nx,
-            "nominals[]",
-            Instance::nominals_of_continuous_states,
-        )
     }
 }
 

@@ -16,6 +16,7 @@ macro_rules! export_fmi3 {
                 non_snake_case,
                 clippy::missing_safety_doc,
                 clippy::unused_unit,
+                clippy::useless_conversion,
                 clippy::too_many_arguments,
                 unused_unsafe
             )]

@@ -332,7 +332,7 @@ macro_rules! fmi3_function_table {
                 GetContinuousStateDerivatives [ME_QUERY]
                 fn fmi3GetContinuousStateDerivatives(instance: fmi3Instance, derivatives: *mut fmi3Float64,
                     nContinuousStates: usize) -> fmi3Status
-                    => get_continuous_state_derivatives(instance, derivatives, nContinuousStates);
+                    => get_derivatives(instance, derivatives, nContinuousStates);
                 GetEventIndicators [ME_QUERY]
                 fn fmi3GetEventIndicators(instance: fmi3Instance, eventIndicators: *mut fmi3Float64,
                     nEventIndicators: usize) -> fmi3Status

@@ -44,6 +44,12 @@ pub const ME_COUNT: Mask = ALIVE;
 /// answered "not supported", which says more than "illegal call sequence".
 pub const UNSUPPORTED: Mask = ALIVE;
 
+/// The standard's names in FMU-state messages.
+const STATE_NAMES: crate::core::calls::StateNames = crate::core::calls::StateNames {
+    state: "FMUState",
+    size_function: "fmi3SerializedFMUStateSize",
+};
+
 crate::fmi3_function_table!(emit_calling_sequence);
 
 #[cfg(test)]
