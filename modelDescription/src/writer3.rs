@@ -363,6 +363,7 @@ fn model_structure(w: &mut W, md: &ModelDescription, vars: &[Variable3]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Causality;
 
     fn fmi3() -> (ModelDescription, Vec<Variable3>) {
         let md = ModelDescription::of_fmu();
