@@ -12,9 +12,13 @@
 //!   which both the exported symbols ([`export_fmi2!`]) and the calling-sequence
 //!   table are generated (and, in crate `fmi-importer`, the importer's binding).
 //!
-//! - [`fmi3`]: the FMI 3.0 front end, built the same way beside `fmi2` over the
-//!   same `core` ([`fmi3_function_table!`], [`export_fmi3!`]); it adds array
-//!   variables ([`fmi3::Arrays`]).
+//! - [`fmi3`]: the FMI 3.0 front end (Co-Simulation and Model Exchange),
+//!   built the same way beside `fmi2` over the same `core`
+//!   ([`fmi3_function_table!`], [`export_fmi3!`]); it adds array variables
+//!   and the event-indicator variables ([`fmi3::Arrays`]). What the two front
+//!   ends would repeat is in `core` once: the functions of identical C
+//!   signatures (`core::entries`), the bodies after the guard (`core::calls`),
+//!   the calling-sequence and export emitters.
 //!
 //! Why this shape:
 //! - One [`State`](core::state::State) list in `core` and one mask table per

@@ -28,10 +28,11 @@ pub trait Entry: Copy {
     fn state_names(self) -> StateNames;
 }
 
-/// A byte of a serialised FMU state: `char` in FMI 2, `uint8_t` in FMI 3.
+/// A byte of a serialised FMU state: `char` in FMI 2 (signed on x86_64, unsigned
+/// on aarch64), `uint8_t` in FMI 3.
 pub trait Byte: Copy {}
 impl Byte for u8 {}
-impl Byte for std::ffi::c_char {}
+impl Byte for i8 {}
 
 /// # Safety
 /// Module contract.

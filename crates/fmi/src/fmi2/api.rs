@@ -3,7 +3,9 @@
 //! [`Instance`] through [`guarded`], which checks the calling-sequence mask of
 //! its [`Function`], refuses re-entry and catches panics. The function table
 //! (`fmi2/functions.rs`) makes them the `extern "C"` symbols with the
-//! standard's names.
+//! standard's names. The functions whose C signatures FMI 3 shares
+//! (lifetime, FMU states, the model-exchange vectors) are `core::entries`',
+//! re-exported here.
 //!
 //! Safety contract of every `unsafe fn` here (the standard's own): `c` is NULL
 //! or an instance returned by `instantiate::<M>` and not yet freed; array

@@ -3,11 +3,13 @@
 //! their elements) and calls a safe method of [`Instance`] through the
 //! boundary guard, which checks the calling-sequence mask of its [`Function`],
 //! refuses re-entry and catches panics. The function table
-//! (`fmi3/functions.rs`) makes them the `extern "C"` symbols.
+//! (`fmi3/functions.rs`) makes them the `extern "C"` symbols. The functions
+//! whose C signatures FMI 2 shares (lifetime, FMU states, the model-exchange
+//! vectors) are `core::entries`', re-exported here.
 //!
 //! Safety contract of every `unsafe fn` here (the standard's own): `instance`
-//! is NULL or an instance returned by `instantiate_co_simulation::<M>` and not
-//! yet freed; array arguments point to at least the given number of elements
+//! is NULL or an instance returned by `instantiate_co_simulation::<M>` or
+//! `instantiate_model_exchange::<M>` and not yet freed; array arguments point to at least the given number of elements
 //! (or are NULL); strings are NUL-terminated; out-pointers are NULL or valid
 //! for writing.
 #![allow(clippy::too_many_arguments)] // The standard's signatures, plus the function.
