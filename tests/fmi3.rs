@@ -801,6 +801,12 @@ fn the_model_exchange_state_machine_is_enforced_and_illegal_calls_leave_the_inst
     // Continuous-time mode: no event update, no re-entry into initialisation.
     illegal(&f, f.update().0, "fmi3UpdateDiscreteStates");
     illegal(&f, f.enter_init(0.0, None), "fmi3EnterInitializationMode");
+    // The nominals are the model's, whatever the state.
+    let (s, nominals) = f.vector(lib().fmi3GetNominalsOfContinuousStates, STATES);
+    let expected: Vec<f64> = (0..STATES)
+        .map(eelswimmer::fmu::exchange::nominal)
+        .collect();
+    assert_eq!((s, nominals), (OK, expected));
     // Still usable: the derivatives of the unchanged state are the same.
     let dx = f.dx();
     assert_eq!(f.set_x(&x0), OK);

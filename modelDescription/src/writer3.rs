@@ -13,8 +13,7 @@
 //! `torque.bending` would name one value twice); the independent variable
 //! `time` (value reference 0) that FMI 3 requires; the ModelExchange and
 //! CoSimulation flags of FMI 3; `derivative` naming the state's value
-//! reference (FMI 2: its index) and `nominal` on the states (FMI 2 has only
-//! fmi2GetNominalsOfContinuousStates); the event indicator as a variable of its
+//! reference (FMI 2: its index); the event indicator as a variable of its
 //! own (`event.cycle_sample`, FMI 3 names event indicators by value reference;
 //! FMI 2 only counts them); the model structure by value reference
 //! (`<Output>`, `<ContinuousStateDerivative>` with the same dependencies as FMI
@@ -24,7 +23,9 @@
 //! per unit, named after it, and `declaredType` on each variable. The standard
 //! allows `unit` on `<Float64>` directly too, but fmi-sim's reader (crate
 //! fmi-schema 0.8, strict about attributes) refuses it there, while every
-//! reader knows declared types.
+//! reader knows declared types. For the same reason the states carry no
+//! `nominal` attribute (fmi-schema 0.8 refuses it: "unknown field nominal in
+//! element FmiFloat64"); fmi3GetNominalsOfContinuousStates answers them.
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesStart, Event};
 
@@ -278,16 +279,6 @@ fn value_reference_at(md: &ModelDescription, index: usize) -> u32 {
     md.variables[index - 1].value_reference
 }
 
-/// The nominal of a continuous state (the one fmi3GetNominalsOfContinuousStates answers).
-fn state_nominal(md: &ModelDescription, v: &ScalarVariable) -> Option<f64> {
-    let first = exchange::FIRST_STATE;
-    let is_state = md.variables.iter().any(|d| {
-        d.derivative
-            .is_some_and(|i| value_reference_at(md, i) == v.value_reference)
-    });
-    is_state.then(|| exchange::nominal((v.value_reference - first) as usize))
-}
-
 /// Common attributes, then the type's, in schema order. Only floats have a
 /// unit (through their declared type); Boolean has no bounds.
 fn attributes(md: &ModelDescription, v: &ScalarVariable) -> Vec<(&'static str, String)> {
@@ -315,7 +306,6 @@ fn attributes(md: &ModelDescription, v: &ScalarVariable) -> Vec<(&'static str, S
         attrs.extend(v.min.map(|x| ("min", value(x))));
         attrs.extend(v.max.map(|x| ("max", value(x))));
     }
-    attrs.extend(state_nominal(md, v).map(|x| ("nominal", real(x))));
     attrs.extend(v.start.map(|x| ("start", value(x))));
     attrs.extend(
         v.derivative

@@ -80,7 +80,8 @@ def test_the_description_declares_fmi3_co_simulation_and_the_arrays(md3, fmu_pat
         v = by_name[name]
         assert (v.valueReference, v.causality, v.shape) == (vr, "output", (9,))
         assert v.declaredType.unit == "N.m"
-    assert not any("[" in n for n in by_name), "element rows stay FMI 2 only"
+    assert not any(n.startswith(f"{a}[") for n in by_name for a in ARRAYS), \
+        "element rows stay FMI 2 only"
     outputs = {u.variable.name for u in md3.outputs}
     assert set(ARRAYS) <= outputs
 

@@ -61,7 +61,6 @@ def test_the_fmi3_description_declares_model_exchange_as_fmpy_reads_it(fmu3_path
         state = unknown.variable.derivative
         assert state is not None and unknown.variable.name == f"der({state.name})"
         assert unknown.dependencies, unknown.variable.name
-        assert float(state.nominal) > 0, state.name
     with zipfile.ZipFile(fmu3_path) as z:
         me = ElementTree.fromstring(z.read("modelDescription.xml")).find("ModelExchange").attrib
     # fmpy 0.3 does not read FMI 3's derivative flags: checked in the XML itself.
