@@ -30,7 +30,6 @@ use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesStart, Event};
 
 use eelswimmer::fmu::arrays::{self, ArrayVariable};
-use eelswimmer::fmu::exchange;
 use eelswimmer::fmu::variables as table;
 
 use crate::rules::{causality_str, variability_str};
@@ -354,6 +353,7 @@ fn model_structure(w: &mut W, md: &ModelDescription, vars: &[Variable3]) {
 mod tests {
     use super::*;
     use crate::Causality;
+    use eelswimmer::fmu::exchange;
 
     fn fmi3() -> (ModelDescription, Vec<Variable3>) {
         let md = ModelDescription::of_fmu();

@@ -18,11 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifdef _WIN32
-#include <windows.h>
-#else
-#include <dlfcn.h>
-#endif
+#include "library.h"
 
 typedef void *fmi2Component;
 typedef void *fmi2FMUstate;
@@ -78,39 +74,6 @@ FN(fmi2Status, fmi2SetFMUstate, fmi2Component, fmi2FMUstate);
 FN(fmi2Status, fmi2FreeFMUstate, fmi2Component, fmi2FMUstate *);
 FN(fmi2Status, fmi2SerializedFMUstateSize, fmi2Component, fmi2FMUstate, size_t *);
 FN(fmi2Status, fmi2SerializeFMUstate, fmi2Component, fmi2FMUstate, char *, size_t);
-
-#ifdef _WIN32
-static HMODULE library;
-static int open_library(const char *path) {
-    library = LoadLibraryA(path);
-    if (!library) {
-        fprintf(stderr, "LoadLibrary(%s) failed: error %lu\n", path, GetLastError());
-    }
-    return library != NULL;
-}
-static void *find_symbol(const char *name) { return (void *)GetProcAddress(library, name); }
-#else
-static void *library;
-static int open_library(const char *path) {
-    library = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!library) {
-        fprintf(stderr, "dlopen: %s\n", dlerror());
-    }
-    return library != NULL;
-}
-static void *find_symbol(const char *name) { return dlsym(library, name); }
-#endif
-
-static void *symbol(const char *name) {
-    void *p = find_symbol(name);
-    if (!p) {
-        fprintf(stderr, "missing symbol %s\n", name);
-        exit(1);
-    }
-    return p;
-}
-
-#define LOAD(name) *(void **)(&name) = symbol(#name)
 
 static void load_api(void) {
     LOAD(fmi2Instantiate); LOAD(fmi2FreeInstance); LOAD(fmi2SetupExperiment);

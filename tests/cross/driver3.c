@@ -17,11 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifdef _WIN32
-#include <windows.h>
-#else
-#include <dlfcn.h>
-#endif
+#include "library.h"
 
 typedef void *fmi3Instance;
 typedef void *fmi3FMUState;
@@ -62,39 +58,6 @@ FN(fmi3Status, fmi3SetFMUState, fmi3Instance, fmi3FMUState);
 FN(fmi3Status, fmi3FreeFMUState, fmi3Instance, fmi3FMUState *);
 FN(fmi3Status, fmi3SerializedFMUStateSize, fmi3Instance, fmi3FMUState, size_t *);
 FN(fmi3Status, fmi3SerializeFMUState, fmi3Instance, fmi3FMUState, uint8_t *, size_t);
-
-#ifdef _WIN32
-static HMODULE library;
-static int open_library(const char *path) {
-    library = LoadLibraryA(path);
-    if (!library) {
-        fprintf(stderr, "LoadLibrary(%s) failed: error %lu\n", path, GetLastError());
-    }
-    return library != NULL;
-}
-static void *find_symbol(const char *name) { return (void *)GetProcAddress(library, name); }
-#else
-static void *library;
-static int open_library(const char *path) {
-    library = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!library) {
-        fprintf(stderr, "dlopen: %s\n", dlerror());
-    }
-    return library != NULL;
-}
-static void *find_symbol(const char *name) { return dlsym(library, name); }
-#endif
-
-static void *symbol(const char *name) {
-    void *p = find_symbol(name);
-    if (!p) {
-        fprintf(stderr, "missing symbol %s\n", name);
-        exit(1);
-    }
-    return p;
-}
-
-#define LOAD(name) *(void **)(&name) = symbol(#name)
 
 static void load_api(void) {
     LOAD(fmi3InstantiateCoSimulation); LOAD(fmi3FreeInstance); LOAD(fmi3EnterInitializationMode);

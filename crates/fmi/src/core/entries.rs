@@ -34,6 +34,24 @@ pub trait Byte: Copy {}
 impl Byte for u8 {}
 impl Byte for i8 {}
 
+/// A C boolean: `int` in FMI 2, `bool` (one byte) in FMI 3.
+pub trait Boolean: Copy {
+    const FALSE: Self;
+    const TRUE: Self;
+}
+impl Boolean for i32 {
+    const FALSE: Self = 0;
+    const TRUE: Self = 1;
+}
+impl Boolean for u8 {
+    const FALSE: Self = 0;
+    const TRUE: Self = 1;
+}
+
+fn boolean<B: Boolean>(b: bool) -> B {
+    if b { B::TRUE } else { B::FALSE }
+}
+
 /// # Safety
 /// Module contract.
 unsafe fn guarded<M: Model>(
@@ -244,6 +262,39 @@ pub unsafe fn set_continuous_states<M: Model>(
     unsafe {
         guarded_me::<M>(function, instance, |inst| {
             calls::set_continuous_states(inst, x, nx, "continuous states")
+        })
+    }
+}
+
+/// After an accepted step of the importer's solver: whether to enter event
+/// mode; the simulation is never asked to terminate.
+///
+/// # Safety
+/// Module contract; both flags NULL or valid for writing.
+pub unsafe fn completed_integrator_step<M: Model>(
+    function: impl Entry,
+    instance: *mut c_void,
+    _no_set_fmu_state_prior_to_current_point: impl Boolean,
+    enter_event_mode: *mut impl Boolean,
+    terminate_simulation: *mut impl Boolean,
+) -> Status {
+    // SAFETY: module contract.
+    unsafe {
+        guarded_me::<M>(function, instance, |inst| {
+            // SAFETY: non-NULL flags are valid for writing (contract).
+            let (Some(enter), Some(terminate)) =
+                (enter_event_mode.as_mut(), terminate_simulation.as_mut())
+            else {
+                return calls::null_argument(inst, "enterEventMode or terminateSimulation");
+            };
+            match inst.completed_integrator_step() {
+                Ok(event) => {
+                    *enter = boolean(event);
+                    *terminate = boolean(false);
+                    Status::Ok
+                }
+                Err(status) => status,
+            }
         })
     }
 }

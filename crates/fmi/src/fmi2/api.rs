@@ -22,10 +22,11 @@ use super::types::*;
 use crate::core::boundary::{self, slice, slice_mut, string};
 use crate::core::calls;
 pub use crate::core::entries::{
-    deserialize_fmu_state, enter_continuous_time_mode, enter_event_mode, exit_initialization_mode,
-    free_fmu_state, free_instance, get_continuous_states, get_derivatives, get_event_indicators,
-    get_fmu_state, get_nominals_of_continuous_states, reset, serialize_fmu_state,
-    serialized_fmu_state_size, set_continuous_states, set_fmu_state, set_time, terminate,
+    completed_integrator_step, deserialize_fmu_state, enter_continuous_time_mode, enter_event_mode,
+    exit_initialization_mode, free_fmu_state, free_instance, get_continuous_states,
+    get_derivatives, get_event_indicators, get_fmu_state, get_nominals_of_continuous_states, reset,
+    serialize_fmu_state, serialized_fmu_state_size, set_continuous_states, set_fmu_state, set_time,
+    terminate,
 };
 use crate::core::instance::Instance;
 use crate::core::logger::{Category, LogSink, Logger};
@@ -614,36 +615,6 @@ pub unsafe fn new_discrete_states<M: CoSimulation>(
                         nextEventTimeDefined: boolean(update.next_event_time.is_some()),
                         nextEventTime: update.next_event_time.unwrap_or(0.0),
                     };
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; both flags NULL or valid for writing.
-pub unsafe fn completed_integrator_step<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
-    enter_event_mode: *mut fmi2Boolean,
-    terminate_simulation: *mut fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded_me::<M>(function, c, |inst| {
-            // SAFETY: non-NULL flags are valid for writing (contract).
-            let (Some(enter), Some(terminate)) =
-                (enter_event_mode.as_mut(), terminate_simulation.as_mut())
-            else {
-                return null_argument(inst, "enterEventMode or terminateSimulation");
-            };
-            match inst.completed_integrator_step() {
-                Ok(event) => {
-                    *enter = boolean(event);
-                    *terminate = FMI2_FALSE;
                     Status::Ok
                 }
                 Err(status) => status,
