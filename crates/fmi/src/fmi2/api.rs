@@ -3,7 +3,9 @@
 //! [`Instance`] through [`guarded`], which checks the calling-sequence mask of
 //! its [`Function`], refuses re-entry and catches panics. The function table
 //! (`fmi2/functions.rs`) makes them the `extern "C"` symbols with the
-//! standard's names.
+//! standard's names. The functions whose C signatures FMI 3 shares
+//! (lifetime, FMU states, the model-exchange vectors) are `core::entries`',
+//! re-exported here.
 //!
 //! Safety contract of every `unsafe fn` here (the standard's own): `c` is NULL
 //! or an instance returned by `instantiate::<M>` and not yet freed; array
@@ -12,18 +14,24 @@
 #![allow(clippy::too_many_arguments)] // The standard's signatures, plus the function.
 
 use std::ffi::c_char;
-use std::num::NonZeroUsize;
 
 use super::logger::Fmi2Sink;
 use super::states::Function;
 use super::types::fmi2Status::{self, *};
 use super::types::*;
 use crate::core::boundary::{self, slice, slice_mut, string};
+use crate::core::calls;
+pub use crate::core::entries::{
+    completed_integrator_step, deserialize_fmu_state, enter_continuous_time_mode, enter_event_mode,
+    exit_initialization_mode, free_fmu_state, free_instance, get_continuous_states,
+    get_derivatives, get_event_indicators, get_fmu_state, get_nominals_of_continuous_states, reset,
+    serialize_fmu_state, serialized_fmu_state_size, set_continuous_states, set_fmu_state, set_time,
+    terminate,
+};
 use crate::core::instance::Instance;
 use crate::core::logger::{Category, LogSink, Logger};
 use crate::core::model::{CoSimulation, ValueType};
 use crate::core::status::Status;
-use crate::core::store::Handle;
 
 /// The entry wrapper of every function on an instance: the boundary guard
 /// (NULL, re-entry, panics), then the calling-sequence check of `function`,
@@ -37,20 +45,11 @@ pub unsafe fn guarded<M: CoSimulation>(
     body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> fmi2Status {
     // SAFETY: forwarded module contract.
-    let status = unsafe {
-        boundary::guarded::<M>(c, |instance| {
-            match instance.enter(function.name(), function.allowed()) {
-                Ok(()) => body(instance),
-                Err(status) => status,
-            }
-        })
-    };
-    status.into()
+    unsafe { calls::guarded::<M>(function.name(), function.allowed(), c, body) }.into()
 }
 
-/// [`guarded`] for the model-exchange functions: a co-simulation instance
-/// answers "not supported" in any live state, which says more than "illegal
-/// call sequence"; a model-exchange instance goes through the function's mask.
+/// [`guarded`] for the model-exchange functions (a co-simulation instance
+/// answers "not supported").
 ///
 /// # Safety
 /// Module contract for `c`.
@@ -60,38 +59,12 @@ unsafe fn guarded_me<M: CoSimulation>(
     body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> fmi2Status {
     // SAFETY: forwarded module contract.
-    let status = unsafe {
-        boundary::guarded::<M>(c, |instance| {
-            if !instance.is_model_exchange() {
-                let allowed = crate::core::state::ALIVE;
-                return match instance.enter(function.name(), allowed) {
-                    Ok(()) => {
-                        instance.unsupported("model exchange; this instance is co-simulation")
-                    }
-                    Err(status) => status,
-                };
-            }
-            match instance.enter(function.name(), function.allowed()) {
-                Ok(()) => body(instance),
-                Err(status) => status,
-            }
-        })
-    };
-    status.into()
+    unsafe { calls::guarded_model_exchange::<M>(function.name(), function.allowed(), c, body) }
+        .into()
 }
 
-fn null_argument(instance: &Instance<impl CoSimulation>, name: &str) -> Status {
-    instance.reject(format_args!("{name} is NULL"))
-}
-
-/// The importer's FMU-state pointer as a handle (NULL: none).
-fn handle(state: fmi2FMUstate) -> Option<Handle> {
-    NonZeroUsize::new(state.addr())
-}
-
-/// A handle as the importer's opaque pointer: a number, never dereferenced.
-fn pointer(handle: Handle) -> fmi2FMUstate {
-    std::ptr::without_provenance_mut(handle.get())
+fn null_argument<M: CoSimulation>(instance: &Instance<M>, name: &str) -> Status {
+    calls::null_argument(instance, name)
 }
 
 // ---------------------------------------------------------------------------
@@ -179,20 +152,6 @@ pub unsafe fn instantiate<M: CoSimulation>(
 // Instance lifetime
 // ---------------------------------------------------------------------------
 
-/// Frees the instance if the calling sequence allows it (always, short of a
-/// call still running on it, see [`boundary::free`]).
-///
-/// # Safety
-/// Module contract; `c` is not used afterwards.
-pub unsafe fn free_instance<M: CoSimulation>(function: Function, c: fmi2Component) {
-    // SAFETY: module contract.
-    let status = unsafe { guarded::<M>(function, c, |inst| inst.free()) };
-    if status == fmi2OK {
-        // SAFETY: module contract; `c` is not used afterwards.
-        unsafe { boundary::free::<M>(c) }
-    }
-}
-
 /// # Safety
 /// Module contract; `categories` NULL or `n` valid strings.
 pub unsafe fn set_debug_logging<M: CoSimulation>(
@@ -202,23 +161,10 @@ pub unsafe fn set_debug_logging<M: CoSimulation>(
     n_categories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    // SAFETY: module contract.
+    // SAFETY: module contract (the strings' too).
     unsafe {
         guarded::<M>(function, c, |inst| {
-            // SAFETY: `categories` holds `n_categories` strings (module contract).
-            let Some(list) = slice(categories, n_categories) else {
-                return null_argument(inst, "categories");
-            };
-            let mut names = Vec::with_capacity(list.len());
-            for &p in list {
-                // SAFETY: each entry is NULL or NUL-terminated (module contract).
-                match string(p) {
-                    Some(s) => names.push(s),
-                    None => return null_argument(inst, "a category name"),
-                }
-            }
-            let names: Vec<&str> = names.iter().map(|s| s.as_ref()).collect();
-            inst.set_debug_logging(logging_on != FMI2_FALSE, &names)
+            calls::set_debug_logging(inst, logging_on != FMI2_FALSE, n_categories, categories)
         })
     }
 }
@@ -247,30 +193,6 @@ pub unsafe fn enter_initialization_mode<M: CoSimulation>(
 ) -> fmi2Status {
     // SAFETY: module contract.
     unsafe { guarded::<M>(function, c, Instance::enter_initialization_mode) }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn exit_initialization_mode<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe { guarded::<M>(function, c, Instance::exit_initialization_mode) }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn terminate<M: CoSimulation>(function: Function, c: fmi2Component) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe { guarded::<M>(function, c, Instance::terminate) }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn reset<M: CoSimulation>(function: Function, c: fmi2Component) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe { guarded::<M>(function, c, Instance::reset) }
 }
 
 // ---------------------------------------------------------------------------
@@ -529,170 +451,6 @@ pub unsafe fn get_directional_derivative<M: CoSimulation>(
 // FMU state
 // ---------------------------------------------------------------------------
 
-/// # Safety
-/// Module contract; `state` NULL or valid for reading and writing.
-pub unsafe fn get_fmu_state<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded::<M>(function, c, |inst| {
-            // SAFETY: a non-NULL `state` is valid for reads and writes (contract).
-            let Some(slot) = state.as_mut() else {
-                return null_argument(inst, "FMUstate");
-            };
-            match inst.get_fmu_state(handle(*slot)) {
-                Ok(h) => {
-                    *slot = pointer(h);
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
-        })
-    }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn set_fmu_state<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    state: fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: module contract; the handle is looked up, never dereferenced.
-    unsafe {
-        guarded::<M>(function, c, |inst| match handle(state) {
-            Some(h) => inst.set_fmu_state(h),
-            None => null_argument(inst, "FMUstate"),
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `state` NULL or valid for reading and writing.
-pub unsafe fn free_fmu_state<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded::<M>(function, c, |inst| {
-            // SAFETY: a non-NULL `state` is valid for reads and writes (contract).
-            let Some(slot) = state.as_mut() else {
-                return null_argument(inst, "FMUstate");
-            };
-            // Freeing NULL is a no-op, as free(NULL) is.
-            let Some(h) = handle(*slot) else {
-                return Status::Ok;
-            };
-            let status = inst.free_fmu_state(h);
-            if status == Status::Ok {
-                *slot = std::ptr::null_mut();
-            }
-            status
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `size` NULL or valid for writing.
-pub unsafe fn serialized_fmu_state_size<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    state: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded::<M>(function, c, |inst| {
-            // SAFETY: a non-NULL `size` is valid for writing (contract).
-            let Some(out) = size.as_mut() else {
-                return null_argument(inst, "size");
-            };
-            let Some(h) = handle(state) else {
-                return null_argument(inst, "FMUstate");
-            };
-            match inst.serialize_fmu_state(h) {
-                Ok(bytes) => {
-                    *out = bytes.len();
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `bytes` NULL or `size` writable bytes.
-pub unsafe fn serialize_fmu_state<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    state: fmi2FMUstate,
-    bytes: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded::<M>(function, c, |inst| {
-            let Some(h) = handle(state) else {
-                return null_argument(inst, "FMUstate");
-            };
-            let serialized = match inst.serialize_fmu_state(h) {
-                Ok(b) => b,
-                Err(status) => return status,
-            };
-            if size != serialized.len() {
-                return inst.reject(format_args!(
-                    "size = {size}, but the state needs {} bytes (fmi2SerializedFMUstateSize)",
-                    serialized.len()
-                ));
-            }
-            // SAFETY: `bytes` holds `size` writable bytes (contract).
-            let Some(out) = slice_mut(bytes.cast::<u8>(), size) else {
-                return null_argument(inst, "serializedState");
-            };
-            out.copy_from_slice(&serialized);
-            Status::Ok
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `bytes` NULL or `size` readable bytes; `state` NULL or
-/// valid for reading and writing.
-pub unsafe fn deserialize_fmu_state<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    bytes: *const fmi2Byte,
-    size: usize,
-    state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded::<M>(function, c, |inst| {
-            // SAFETY: `bytes` holds `size` readable bytes (contract).
-            let Some(input) = slice(bytes.cast::<u8>(), size) else {
-                return null_argument(inst, "serializedState");
-            };
-            // SAFETY: a non-NULL `state` is valid for reads and writes (contract).
-            let Some(slot) = state.as_mut() else {
-                return null_argument(inst, "FMUstate");
-            };
-            match inst.deserialize_fmu_state(input, handle(*slot)) {
-                Ok(h) => {
-                    *slot = pointer(h);
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
-        })
-    }
-}
-
 // ---------------------------------------------------------------------------
 // Co-simulation
 // ---------------------------------------------------------------------------
@@ -842,26 +600,6 @@ pub unsafe fn unsupported<M: CoSimulation>(
 // Model exchange
 // ---------------------------------------------------------------------------
 
-/// # Safety
-/// Module contract.
-pub unsafe fn enter_event_mode<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe { guarded_me::<M>(function, c, Instance::enter_event_mode) }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn enter_continuous_time_mode<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe { guarded_me::<M>(function, c, Instance::enter_continuous_time_mode) }
-}
-
 fn boolean(b: bool) -> fmi2Boolean {
     if b { FMI2_TRUE } else { FMI2_FALSE }
 }
@@ -899,165 +637,5 @@ pub unsafe fn new_discrete_states<M: CoSimulation>(
                 Err(status) => status,
             }
         })
-    }
-}
-
-/// # Safety
-/// Module contract; both flags NULL or valid for writing.
-pub unsafe fn completed_integrator_step<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
-    enter_event_mode: *mut fmi2Boolean,
-    terminate_simulation: *mut fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded_me::<M>(function, c, |inst| {
-            // SAFETY: non-NULL flags are valid for writing (contract).
-            let (Some(enter), Some(terminate)) =
-                (enter_event_mode.as_mut(), terminate_simulation.as_mut())
-            else {
-                return null_argument(inst, "enterEventMode or terminateSimulation");
-            };
-            match inst.completed_integrator_step() {
-                Ok(event) => {
-                    *enter = boolean(event);
-                    *terminate = FMI2_FALSE;
-                    Status::Ok
-                }
-                Err(status) => status,
-            }
-        })
-    }
-}
-
-/// # Safety
-/// Module contract.
-pub unsafe fn set_time<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    time: fmi2Real,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe { guarded_me::<M>(function, c, |inst| inst.set_time(time)) }
-}
-
-/// # Safety
-/// Module contract; `x` NULL or `nx` elements.
-pub unsafe fn set_continuous_states<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    x: *const fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded_me::<M>(function, c, |inst| {
-            // SAFETY: `nx` elements (contract).
-            let Some(values) = slice(x, nx) else {
-                return null_argument(inst, "x[]");
-            };
-            inst.set_continuous_states(values)
-        })
-    }
-}
-
-/// A getter of a model-exchange vector: `n` values written through `out`.
-///
-/// # Safety
-/// Module contract; `out` NULL or `n` writable elements.
-unsafe fn vector_getter<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    out: *mut fmi2Real,
-    n: usize,
-    name: &str,
-    get: fn(&mut Instance<M>, &mut [f64]) -> Status,
-) -> fmi2Status {
-    // SAFETY: module contract.
-    unsafe {
-        guarded_me::<M>(function, c, |inst| {
-            // SAFETY: `n` writable elements (contract).
-            let Some(values) = slice_mut(out, n) else {
-                return null_argument(inst, name);
-            };
-            get(inst, values)
-        })
-    }
-}
-
-/// # Safety
-/// Module contract; `derivatives` NULL or `nx` elements.
-pub unsafe fn get_derivatives<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    derivatives: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        vector_getter::<M>(
-            function,
-            c,
-            derivatives,
-            nx,
-            "derivatives[]",
-            Instance::derivatives,
-        )
-    }
-}
-
-/// # Safety
-/// Module contract; `indicators` NULL or `ni` elements.
-pub unsafe fn get_event_indicators<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    indicators: *mut fmi2Real,
-    ni: usize,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        vector_getter::<M>(
-            function,
-            c,
-            indicators,
-            ni,
-            "eventIndicators[]",
-            Instance::event_indicators,
-        )
-    }
-}
-
-/// # Safety
-/// Module contract; `x` NULL or `nx` elements.
-pub unsafe fn get_continuous_states<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    x: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { vector_getter::<M>(function, c, x, nx, "x[]", Instance::continuous_states) }
-}
-
-/// # Safety
-/// Module contract; `nominals` NULL or `nx` elements.
-pub unsafe fn get_nominals_of_continuous_states<M: CoSimulation>(
-    function: Function,
-    c: fmi2Component,
-    nominals: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        vector_getter::<M>(
-            function,
-            c,
-            nominals,
-            nx,
-            "x_nominal[]",
-            Instance::nominals_of_continuous_states,
-        )
     }
 }
