@@ -268,30 +268,50 @@ impl Random {
     }
 }
 
-const INPUTS: [&str; 4] = [
-    "gait.turn_curvature",
-    "gait.frequency",
-    "gait.amplitude",
-    "gait.dive_curvature",
-];
+/// The largest relative difference of `exact` from `fd` over the points, for each
+/// unknown relative to its own magnitude, floored at 1e-6 of that unknown's
+/// largest derivative over the points (round-off of the differences).
+fn worst_relative(exact: &[Vec<f64>], fd: &[Vec<f64>], unknowns: &[Vr]) -> (f64, String) {
+    let mut worst = (0.0_f64, String::new());
+    for i in 0..unknowns.len() {
+        let scale = exact.iter().fold(0.0_f64, |m, e| m.max(e[i].abs()));
+        for (point, (e, f)) in exact.iter().zip(fd).enumerate() {
+            let (e, f) = (e[i], f[i]);
+            let relative = if e == f {
+                0.0
+            } else {
+                (e - f).abs() / f.abs().max(e.abs()).max(1e-6 * scale)
+            };
+            if relative > worst.0 {
+                worst = (
+                    relative,
+                    format!("point {point}, unknown {}: AD {e}, FD {f}", unknowns[i]),
+                );
+            }
+        }
+    }
+    worst
+}
 
 #[test]
-fn directional_derivatives_match_central_differences_at_random_states_and_inputs() {
+fn directional_derivatives_of_derivatives_and_every_real_output_match_central_differences() {
     let inst = initialised_me();
     assert_eq!(inst.continuous_time(), OK);
     let x0 = inst.x();
-    let input_vrs: Vec<Vr> = INPUTS.iter().map(|n| vr(n)).collect();
+    let input_vrs = all_inputs();
     let u0 = inst.reals(&input_vrs);
     let state_vrs: Vec<Vr> = (0..STATES as u32).map(|i| FIRST_STATE + i).collect();
+    let outputs = real_outputs();
     let mut unknowns: Vec<Vr> = (0..STATES as u32).map(|i| FIRST_DERIVATIVE + i).collect();
-    unknowns.extend(["power.fluid", "power.actuation", "head.vx"].map(vr));
+    unknowns.extend(&outputs);
     let knowns: Vec<Vr> = state_vrs.iter().chain(&input_vrs).copied().collect();
     let mut rng = Random(2026);
-    let mut worst: f64 = 0.0;
-    for point in 0..12 {
-        // A random point near the gait's start: state and inputs perturbed.
+    let (mut exact_all, mut fd_all) = (Vec::new(), Vec::new());
+    for _ in 0..12 {
+        // A random point near the gait's start: state and inputs perturbed
+        // (within the inputs' bounds), and a random direction over all knowns.
         let x: Vec<f64> = x0.iter().map(|v| v + 0.05 * rng.next()).collect();
-        let u: Vec<f64> = u0.iter().map(|v| v + 0.1 * rng.next()).collect();
+        let u: Vec<f64> = u0.iter().map(|v| v + 0.05 * rng.next()).collect();
         let seed: Vec<f64> = knowns.iter().map(|_| rng.next()).collect();
         let at = |eps: f64| {
             let xs: Vec<f64> = x.iter().zip(&seed).map(|(x, s)| x + eps * s).collect();
@@ -303,7 +323,7 @@ fn directional_derivatives_match_central_differences_at_random_states_and_inputs
             assert_eq!(inst.set_real(&input_vrs, &us), OK, "{}", inst.log.dump());
             assert_eq!(inst.set_x(&xs), OK);
             let mut values = inst.dx();
-            values.extend(inst.reals(&unknowns[STATES..]));
+            values.extend(inst.reals(&outputs));
             values
         };
         let h = 1e-6;
@@ -311,28 +331,35 @@ fn directional_derivatives_match_central_differences_at_random_states_and_inputs
         at(0.0);
         let (s, exact) = inst.directional(&unknowns, &knowns, &seed);
         assert_eq!(s, OK, "{}", inst.log.dump());
-        let scale = exact.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        for (i, e) in exact.iter().enumerate() {
-            let fd = (plus[i] - minus[i]) / (2.0 * h);
-            // Relative to the component, floored at 1e-6 of the largest (round-off of FD).
-            let relative = (e - fd).abs() / fd.abs().max(e.abs()).max(1e-6 * scale);
-            worst = worst.max(relative);
-            assert!(
-                relative < 1e-6,
-                "point {point}, unknown {}: AD {e}, FD {fd}",
-                unknowns[i]
-            );
+        fd_all.push(
+            plus.iter()
+                .zip(&minus)
+                .map(|(p, m)| (p - m) / (2.0 * h))
+                .collect::<Vec<_>>(),
+        );
+        exact_all.push(exact);
+    }
+    let (worst, at) = worst_relative(&exact_all, &fd_all, &unknowns);
+    println!(
+        "directional derivatives of {} unknowns vs central differences: worst relative difference {worst:e} ({at})",
+        unknowns.len()
+    );
+    assert!(worst < 1e-6, "{at}");
+    // The cycle metrics change only at events: their derivative is zero.
+    for (k, &vr) in outputs.iter().enumerate() {
+        let discrete = eelswimmer::fmu::exchange::output_dependencies(vr) == Some(Vec::new());
+        if discrete {
+            assert!(exact_all.iter().all(|e| e[STATES + k] == 0.0), "{vr}");
         }
     }
-    println!("directional derivatives vs central differences: worst relative difference {worst:e}");
 }
 
 #[test]
-fn the_directional_derivative_of_an_output_not_provided_is_refused_by_name() {
+fn a_directional_derivative_of_an_input_or_with_respect_to_an_output_is_refused_by_name() {
     let inst = initialised_me();
-    let (s, _) = inst.directional(&[vr("head.heading")], &[FIRST_STATE + 3], &[1.0]);
+    let (s, _) = inst.directional(&[vr("gait.frequency")], &[FIRST_STATE + 3], &[1.0]);
     assert_eq!(s, ERROR);
-    assert!(inst.log.contains("head.heading"), "{}", inst.log.dump());
+    assert!(inst.log.contains("gait.frequency"), "{}", inst.log.dump());
     let (s, _) = inst.directional(&[FIRST_DERIVATIVE], &[vr("head.x")], &[1.0]);
     assert_eq!(s, ERROR);
     assert!(inst.log.contains("200"), "{}", inst.log.dump());
@@ -370,24 +397,34 @@ fn directional_derivative_cost_in_right_hand_sides() {
     );
 }
 
-/// Every Real input's value reference, in `GaitInputs::to_array` order.
+/// Every Real input's value reference, in table order, from the variable table
+/// (an input added to the table joins every test below by itself).
 fn all_inputs() -> Vec<Vr> {
-    (100..113).collect()
+    use eelswimmer::fmu::variables::{Causality, VarType, variables};
+    variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Input && v.var_type == VarType::Real)
+        .map(|v| v.value_reference)
+        .collect()
 }
 
-/// The non-zero pattern of d(derivatives)/d(states, inputs) by AD, one column
-/// per directional derivative, united over `points` random states and inputs.
-fn jacobian_pattern(inst: &Instance, points: usize, rng: &mut Random) -> Vec<Vec<Vr>> {
+/// The non-zero pattern of d(unknowns)/d(states, inputs) by AD, one column per
+/// directional derivative, united over `points` random states and inputs.
+fn jacobian_pattern(
+    inst: &Instance,
+    unknowns: &[Vr],
+    points: usize,
+    rng: &mut Random,
+) -> Vec<Vec<Vr>> {
     assert_eq!(inst.continuous_time(), OK);
     let x0 = inst.x();
     let inputs = all_inputs();
     let u0 = inst.reals(&inputs);
-    let unknowns: Vec<Vr> = (0..STATES as u32).map(|i| FIRST_DERIVATIVE + i).collect();
     let knowns: Vec<Vr> = (0..STATES as u32)
         .map(|i| FIRST_STATE + i)
         .chain(inputs.iter().copied())
         .collect();
-    let mut pattern = vec![Vec::new(); STATES];
+    let mut pattern = vec![Vec::new(); unknowns.len()];
     for _ in 0..points {
         let x: Vec<f64> = x0.iter().map(|v| v + 0.05 * rng.next()).collect();
         // Inputs perturbed within their bounds (the wavelength stays positive).
@@ -395,7 +432,7 @@ fn jacobian_pattern(inst: &Instance, points: usize, rng: &mut Random) -> Vec<Vec
         assert_eq!(inst.set_real(&inputs, &u), OK, "{}", inst.log.dump());
         assert_eq!(inst.set_x(&x), OK);
         for &k in &knowns {
-            let (s, column) = inst.directional(&unknowns, &[k], &[1.0]);
+            let (s, column) = inst.directional(unknowns, &[k], &[1.0]);
             assert_eq!(s, OK, "{}", inst.log.dump());
             for (i, d) in column.iter().enumerate() {
                 if *d != 0.0 && !pattern[i].contains(&k) {
@@ -404,16 +441,17 @@ fn jacobian_pattern(inst: &Instance, points: usize, rng: &mut Random) -> Vec<Vec
             }
         }
     }
-    for p in &mut pattern {
-        p.sort_unstable();
-    }
     pattern
 }
 
-#[test]
-fn the_declared_derivative_dependencies_are_the_jacobians_sparsity_over_both_gait_laws() {
+/// The declared dependencies of `unknowns` against the Jacobian's pattern at
+/// random states and inputs under both gait laws: every non-zero entry is
+/// declared (a state or input that is not, a new filter's say, fails here), and
+/// every declared entry is non-zero somewhere, so that no list is denser than
+/// the model (a declared entry may be zero at some points).
+fn assert_declared_equals_pattern(unknowns: &[Vr], declared: impl Fn(usize) -> Vec<Vr>) {
     let mut rng = Random(11);
-    let mut union = vec![Vec::<Vr>::new(); STATES];
+    let mut union = vec![Vec::<Vr>::new(); unknowns.len()];
     for law in [1, 2] {
         let inst = me_instance();
         assert_eq!(inst.set_integer(&[vr("gait.law")], &[law]), OK);
@@ -421,13 +459,14 @@ fn the_declared_derivative_dependencies_are_the_jacobians_sparsity_over_both_gai
         assert_eq!(inst.enter_init(), OK);
         assert_eq!(inst.exit_init(), OK, "{}", inst.log.dump());
         assert_eq!(inst.new_discrete_states().0, OK);
-        let pattern = jacobian_pattern(&inst, 3, &mut rng);
+        let pattern = jacobian_pattern(&inst, unknowns, 3, &mut rng);
         for (i, observed) in pattern.iter().enumerate() {
-            let declared = eelswimmer::fmu::exchange::derivative_dependencies(i);
+            let declared = declared(i);
             for k in observed {
                 assert!(
                     declared.contains(k),
-                    "law {law}: der(state {i}) depends on {k}, not declared"
+                    "law {law}: unknown {} depends on {k}, not declared",
+                    unknowns[i]
                 );
                 if !union[i].contains(k) {
                     union[i].push(*k);
@@ -437,13 +476,86 @@ fn the_declared_derivative_dependencies_are_the_jacobians_sparsity_over_both_gai
     }
     for (i, observed) in union.iter_mut().enumerate() {
         observed.sort_unstable();
-        let mut declared = eelswimmer::fmu::exchange::derivative_dependencies(i);
+        let mut declared = declared(i);
         declared.sort_unstable();
         assert_eq!(
             *observed, declared,
-            "der(state {i}): Jacobian pattern vs declared"
+            "unknown {}: Jacobian pattern vs declared",
+            unknowns[i]
         );
     }
+}
+
+#[test]
+fn the_declared_derivative_dependencies_are_the_jacobians_sparsity_over_both_gait_laws() {
+    let unknowns: Vec<Vr> = (0..STATES as u32).map(|i| FIRST_DERIVATIVE + i).collect();
+    assert_declared_equals_pattern(
+        &unknowns,
+        eelswimmer::fmu::exchange::derivative_dependencies,
+    );
+}
+
+#[test]
+fn the_declared_output_dependencies_are_the_jacobians_sparsity_over_both_gait_laws() {
+    let outputs = real_outputs();
+    assert_declared_equals_pattern(&outputs, |i| {
+        eelswimmer::fmu::exchange::output_dependencies(outputs[i]).expect("an output")
+    });
+}
+
+/// Co-Simulation serves the same directional derivatives at the communication
+/// point: bit-identical to Model Exchange at the same state and inputs, and
+/// those with respect to the inputs against central differences through
+/// fmi2SetReal.
+#[test]
+fn co_simulation_serves_the_directional_derivatives_of_model_exchange_at_the_communication_point() {
+    let cs = Instance::initialized(None);
+    let mut t = 0.0;
+    for _ in 0..30 {
+        assert_eq!(cs.do_step(t, 0.01), OK);
+        t += 0.01;
+    }
+    let states: Vec<Vr> = (0..STATES as u32).map(|i| FIRST_STATE + i).collect();
+    let x = cs.reals(&states);
+    let inputs = all_inputs();
+    let outputs = real_outputs();
+    let knowns: Vec<Vr> = states.iter().chain(&inputs).copied().collect();
+    let mut rng = Random(3);
+    let seed: Vec<f64> = knowns.iter().map(|_| rng.next()).collect();
+    let (s, from_cs) = cs.directional(&outputs, &knowns, &seed);
+    assert_eq!(s, OK, "{}", cs.log.dump());
+    let me = initialised_me();
+    assert_eq!(me.continuous_time(), OK);
+    assert_eq!(me.set_x(&x), OK);
+    let (s, from_me) = me.directional(&outputs, &knowns, &seed);
+    assert_eq!(s, OK, "{}", me.log.dump());
+    assert_eq!(bits(&from_cs), bits(&from_me));
+    let u0 = cs.reals(&inputs);
+    let (mut exact, mut fd) = (Vec::new(), Vec::new());
+    for (k, &input) in inputs.iter().enumerate() {
+        let h = 1e-6;
+        let at = |eps: f64| {
+            let mut u = u0.clone();
+            u[k] += eps;
+            assert_eq!(cs.set_real(&inputs, &u), OK, "{}", cs.log.dump());
+            cs.reals(&outputs)
+        };
+        let (plus, minus) = (at(h), at(-h));
+        at(0.0);
+        let (s, column) = cs.directional(&outputs, &[input], &[1.0]);
+        assert_eq!(s, OK, "{}", cs.log.dump());
+        exact.push(column);
+        fd.push(
+            plus.iter()
+                .zip(&minus)
+                .map(|(p, m)| (p - m) / (2.0 * h))
+                .collect(),
+        );
+    }
+    let (worst, at) = worst_relative(&exact, &fd, &outputs);
+    println!("co-simulation: d(outputs)/d(inputs) vs central differences: worst {worst:e} ({at})");
+    assert!(worst < 1e-6, "{at}");
+    assert!(exact.iter().flatten().any(|d| *d != 0.0));
 }
 
 /// The same ratio inside the model, without the C API: one dual-number evaluation

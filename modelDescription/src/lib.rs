@@ -25,12 +25,14 @@ pub const GENERATION_TOOL: &str =
     concat!("EelSwimmer model-description ", env!("CARGO_PKG_VERSION"));
 
 /// The capability flags of `<CoSimulation>` (fmu-interface.md): the ones we claim are
-/// true, every other flag the FMI 2.0 schema defines is written as false.
+/// true, every other flag the FMI 2.0 schema defines is written as false. The
+/// directional derivatives are those of Model Exchange, at the communication point.
 pub const CAPABILITIES_TRUE: &[&str] = &[
     "canHandleVariableCommunicationStepSize",
     "canGetAndSetFMUstate",
     "canSerializeFMUstate",
     "canNotUseMemoryManagementFunctions",
+    "providesDirectionalDerivative",
 ];
 /// The remaining boolean CoSimulation flags of the FMI 2.0 schema.
 pub const CAPABILITIES_FALSE: &[&str] = &[
@@ -38,7 +40,6 @@ pub const CAPABILITIES_FALSE: &[&str] = &[
     "canInterpolateInputs",
     "canRunAsynchronuously",
     "canBeInstantiatedOnlyOncePerProcess",
-    "providesDirectionalDerivative",
 ];
 
 /// The capability flags of `<ModelExchange>` claimed true; every other flag of
@@ -72,8 +73,9 @@ pub struct ModelDescription {
     pub log_categories: Vec<LogCategory>,
     pub default_experiment: DefaultExperiment,
     pub variables: Vec<ScalarVariable>,
-    /// 1-based indices into `variables` (FMI 2.0 section 2.2.8).
-    pub outputs: Vec<usize>,
+    /// `<Outputs>`: each output's 1-based index into `variables` (FMI 2.0
+    /// section 2.2.8) and the indices of the states and inputs it depends on.
+    pub outputs: Vec<Unknown>,
     /// `<Derivatives>`: the derivative's index and the indices it depends on.
     pub derivatives: Vec<Unknown>,
     pub initial_unknowns: Vec<usize>,
@@ -184,30 +186,48 @@ fn state_indices(rows: &[Variable]) -> BTreeMap<usize, usize> {
         .collect()
 }
 
+/// The 1-based index of the Real row with value reference `vr`.
+fn index_of(rows: &[Variable], vr: u32) -> usize {
+    rows.iter()
+        .position(|v| v.var_type == VarType::Real && v.value_reference == vr)
+        .map(|i| i + 1)
+        .expect("a dependency is a row of the table")
+}
+
+/// Value references of knowns as sorted 1-based indices.
+fn dependency_indices(rows: &[Variable], knowns: Vec<u32>) -> Vec<usize> {
+    let mut deps: Vec<usize> = knowns.into_iter().map(|vr| index_of(rows, vr)).collect();
+    deps.sort_unstable();
+    deps
+}
+
 /// `<Derivatives>`: every derivative row, with the indices of what it depends on.
 fn derivative_unknowns(rows: &[Variable]) -> Vec<Unknown> {
-    let index_of = |vr: u32| {
-        rows.iter()
-            .position(|v| v.var_type == VarType::Real && v.value_reference == vr)
-            .map(|i| i + 1)
-            .expect("a dependency is a row of the table")
-    };
     rows.iter()
         .enumerate()
         .filter_map(|(i, v)| match v.access {
-            table::Access::Derivative { index } => {
-                let mut deps: Vec<usize> =
-                    eelswimmer::fmu::exchange::derivative_dependencies(index)
-                        .into_iter()
-                        .map(index_of)
-                        .collect();
-                deps.sort_unstable();
-                Some(Unknown {
-                    index: i + 1,
-                    dependencies: Some(deps),
-                })
-            }
+            table::Access::Derivative { index } => Some(Unknown {
+                index: i + 1,
+                dependencies: Some(dependency_indices(
+                    rows,
+                    eelswimmer::fmu::exchange::derivative_dependencies(index),
+                )),
+            }),
             _ => None,
+        })
+        .collect()
+}
+
+/// `<Outputs>`: every output row in index order, with the indices of the
+/// states and inputs it depends on (`fmu::exchange::output_dependencies`).
+fn output_unknowns(rows: &[Variable]) -> Vec<Unknown> {
+    rows.iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, v)| Unknown {
+            index: i + 1,
+            dependencies: eelswimmer::fmu::exchange::output_dependencies(v.value_reference)
+                .map(|knowns| dependency_indices(rows, knowns)),
         })
         .collect()
 }
@@ -272,7 +292,7 @@ impl ModelDescription {
                 stop_time,
                 step_size,
             },
-            outputs: rules::output_indices(&variables),
+            outputs: output_unknowns(rows),
             derivatives: derivative_unknowns(rows),
             initial_unknowns: rules::initial_unknown_indices(&variables),
             variables,

@@ -172,7 +172,7 @@ struct Partial {
     log_categories: Vec<LogCategory>,
     default_experiment: Option<DefaultExperiment>,
     variables: Vec<ScalarVariable>,
-    outputs: Vec<usize>,
+    outputs: Vec<Unknown>,
     derivatives: Vec<Unknown>,
     initial_unknowns: Vec<usize>,
 }
@@ -225,7 +225,10 @@ impl Partial {
             "Unknown" => {
                 let index: usize = a.parsed("index")?;
                 match parent {
-                    "Outputs" => self.outputs.push(index),
+                    "Outputs" => self.outputs.push(Unknown {
+                        index,
+                        dependencies: dependencies(&a)?,
+                    }),
                     "InitialUnknowns" => self.initial_unknowns.push(index),
                     "Derivatives" => self.derivatives.push(Unknown {
                         index,

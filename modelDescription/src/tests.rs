@@ -72,7 +72,8 @@ fn every_output_is_listed_in_outputs_and_initial_unknowns_in_index_order() {
         .collect();
     // 30 planar outputs and the 29 of the 3-D model (spec-3d section 10).
     assert_eq!(outputs.len(), 59);
-    assert_eq!(md.outputs, outputs);
+    let listed: Vec<usize> = md.outputs.iter().map(|u| u.index).collect();
+    assert_eq!(listed, outputs);
     let locals: Vec<usize> = (1..=md.variables.len())
         .filter(|&i| md.variables[i - 1].causality == Causality::Local)
         .collect();
@@ -104,26 +105,51 @@ fn model_exchange_declares_every_state_its_derivative_and_one_event_indicator() 
         assert_eq!(der.name, format!("der({})", state.name));
         assert_eq!(state.value_reference, 300 + k as u32);
         assert_eq!(der.value_reference, 400 + k as u32);
-        let deps = d.dependencies.as_ref().expect("dependencies declared");
-        assert!(
-            deps.windows(2).all(|w| w[0] < w[1]),
-            "{}: sorted, unique",
-            der.name
-        );
-        for &i in deps {
-            let known = &md.variables[i - 1];
-            let is_state = md
-                .derivatives
-                .iter()
-                .any(|d| md.variables[d.index - 1].derivative == Some(i));
-            assert!(
-                is_state || known.causality == Causality::Input,
-                "{} depends on {}",
-                der.name,
-                known.name
-            );
-        }
+        assert_knowns_are_states_or_inputs(&md, d, &der.name);
     }
+}
+
+/// The unknown's dependencies are declared, sorted, unique, and each a
+/// continuous state or an input (the knowns of FMI 2.0 section 2.2.8).
+fn assert_knowns_are_states_or_inputs(md: &ModelDescription, u: &Unknown, name: &str) {
+    let deps = u.dependencies.as_ref().expect("dependencies declared");
+    assert!(
+        deps.windows(2).all(|w| w[0] < w[1]),
+        "{name}: sorted, unique"
+    );
+    for &i in deps {
+        let known = &md.variables[i - 1];
+        let is_state = md
+            .derivatives
+            .iter()
+            .any(|d| md.variables[d.index - 1].derivative == Some(i));
+        assert!(
+            is_state || known.causality == Causality::Input,
+            "{name} depends on {}",
+            known.name
+        );
+    }
+}
+
+#[test]
+fn every_output_declares_its_dependencies_and_the_discrete_ones_none() {
+    let md = packaged();
+    for u in &md.outputs {
+        let v = &md.variables[u.index - 1];
+        assert_knowns_are_states_or_inputs(&md, u, &v.name);
+        let deps = u.dependencies.as_ref().expect("declared");
+        assert_eq!(
+            deps.is_empty(),
+            v.variability == Variability::Discrete,
+            "{}: {deps:?}",
+            v.name
+        );
+    }
+    let xml = md.to_xml();
+    assert!(
+        xml.contains(r#"dependencies="""#),
+        "the cycle metrics' empty lists"
+    );
 }
 
 #[test]

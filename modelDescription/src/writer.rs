@@ -202,7 +202,7 @@ pub fn real(x: f64) -> String {
 
 fn model_structure(w: &mut W, md: &ModelDescription) {
     open(w, "ModelStructure");
-    unknowns(w, "Outputs", &md.outputs);
+    dependent_unknowns(w, "Outputs", &md.outputs);
     dependent_unknowns(w, "Derivatives", &md.derivatives);
     unknowns(w, "InitialUnknowns", &md.initial_unknowns);
     close(w, "ModelStructure");

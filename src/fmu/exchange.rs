@@ -1,19 +1,24 @@
 //! Model exchange of the swimmer: the continuous states (the model's state
 //! vector, value references 300.., their derivatives 400..), the one event
-//! indicator (the phase's distance to the next cycle-sample level) and exact
-//! directional derivatives by forward-mode automatic differentiation (one
-//! dual-number evaluation of the right-hand side per call).
+//! indicator (the phase's distance to the next cycle-sample level), the
+//! dependencies of derivatives and outputs on states and inputs (by value
+//! reference, for the FMI 2 `<ModelStructure>` and FMI 3 alike) and exact
+//! directional derivatives of derivatives, states and every Real output by
+//! forward-mode automatic differentiation (one dual-number evaluation of the
+//! right-hand side and the outputs per call), served to Model Exchange and to
+//! Co-Simulation at the communication point alike.
 //!
 //! Discrete parts: heading and roll are unwrapped at every accepted step
 //! (fmi2CompletedIntegratorStep) and at events; the cycle samples and metrics
 //! are taken at the phase events, so the importer's solver locates them.
 use crate::model::dynamics::state;
-use crate::model::gait::N_FILTERS;
+use crate::model::gait::{self, N_FILTERS};
+use crate::model::outputs::Outputs;
 use crate::model::params::GaitInputs;
 use crate::model::swimmer::{Tangent, TangentEvaluation};
 use crate::model::{Params, Swimmer};
 
-use super::variables::{self, Access, Causality, VarType};
+use super::variables::{self, Access, Causality, VarType, Variability};
 
 /// The number of continuous states.
 pub const STATES: usize = state::LEN;
@@ -36,60 +41,134 @@ pub fn nominal(i: usize) -> f64 {
 /// Value reference of the first Real input (`GaitInputs::to_array` order from here).
 const FIRST_INPUT: u32 = 100;
 
-/// What the derivative of state `i` depends on, as value references of states
-/// (300..) and inputs (100..112), from the structure of the model: positions,
-/// the filters and the water displacement are integrals of one state each; the
-/// quaternion turns with w0; the phase advances with the filtered frequency;
-/// the filters' rates follow their own value, rate and input; the head's
-/// accelerations and the powers depend on everything but the position, the
+/// The filters of the body's shape: every filter but the frequency (which
+/// enters through the phase) and the current (which moves the water, not the
+/// body). A filter appended to the gait is a shape filter.
+fn shape_filters() -> impl Iterator<Item = usize> {
+    (0..N_FILTERS).filter(|&k| k != gait::FREQUENCY && !CURRENT.contains(&k))
+}
+
+/// The current's three filters.
+const CURRENT: std::ops::Range<usize> = gait::CURRENT..gait::CURRENT + 3;
+
+fn states(r: std::ops::Range<usize>) -> impl Iterator<Item = u32> {
+    r.map(|j| FIRST_STATE + j as u32)
+}
+
+fn state_of(i: usize) -> u32 {
+    FIRST_STATE + i as u32
+}
+
+fn input_of(k: usize) -> u32 {
+    FIRST_INPUT + k as u32
+}
+
+/// The shape's value: the shape filters' values and the phase.
+fn shape_value() -> impl Iterator<Item = u32> {
+    shape_filters()
+        .map(|k| state_of(state::FILTER + k))
+        .chain([state_of(state::PHASE)])
+}
+
+/// Everything that accelerates the body: every state but the position, the
 /// energies and the water displacement (the model is invariant under
-/// translation and does not feed the integrals back), and on the inputs of the
-/// shape only (the shape's acceleration takes the second derivative of its
+/// translation and does not feed its integrals back), and the inputs of the
+/// shape (the shape's acceleration takes the second derivative of its
 /// filters, hence their inputs; the frequency and the current enter through
 /// their filtered value and rate alone). The union over both gait laws: a law
 /// that ignores some filter still declares it.
+fn loads() -> Vec<u32> {
+    shape_filters()
+        .map(input_of)
+        .chain(states(state::ORIENTATION..state::ENERGY_FLUID))
+        .collect()
+}
+
+/// What the derivative of state `i` depends on, as value references of states
+/// (300..) and inputs (100..), from the structure of the model: positions,
+/// the filters and the water displacement are integrals of one state each; the
+/// quaternion turns with w0; the phase advances with the filtered frequency;
+/// the filters' rates follow their own value, rate and input; the head's
+/// accelerations and the energies' rates (the powers) depend on [`loads`].
 pub fn derivative_dependencies(i: usize) -> Vec<u32> {
-    let st = |r: std::ops::Range<usize>| r.map(|j| FIRST_STATE + j as u32).collect::<Vec<_>>();
-    let frequency = 4;
-    let current = 10;
-    let shape_inputs = || {
-        (0..current as u32)
-            .filter(|&k| k != frequency as u32)
-            .map(|k| FIRST_INPUT + k)
-            .collect::<Vec<_>>()
-    };
     match i {
         state::POSITION..state::ORIENTATION => {
-            st(i - state::POSITION + state::VELOCITY..i - state::POSITION + state::VELOCITY + 1)
+            vec![state_of(i - state::POSITION + state::VELOCITY)]
         }
-        state::ORIENTATION..state::VELOCITY => {
-            let mut d = st(state::ORIENTATION..state::VELOCITY);
-            d.extend(st(state::ANGULAR_VELOCITY..state::PHASE));
-            d
-        }
-        state::PHASE => st(state::FILTER + frequency..state::FILTER + frequency + 1),
-        _ if (state::FILTER..state::FILTER_RATE).contains(&i) => {
-            st(i + N_FILTERS..i + N_FILTERS + 1)
-        }
+        state::ORIENTATION..state::VELOCITY => states(state::ORIENTATION..state::VELOCITY)
+            .chain(states(state::ANGULAR_VELOCITY..state::PHASE))
+            .collect(),
+        state::PHASE => vec![state_of(state::FILTER + gait::FREQUENCY)],
+        _ if (state::FILTER..state::FILTER_RATE).contains(&i) => vec![state_of(i + N_FILTERS)],
         _ if (state::FILTER_RATE..state::ENERGY_FLUID).contains(&i) => {
             let k = i - state::FILTER_RATE;
-            vec![
-                FIRST_INPUT + k as u32,
-                FIRST_STATE + (state::FILTER + k) as u32,
-                FIRST_STATE + i as u32,
-            ]
+            vec![input_of(k), state_of(state::FILTER + k), state_of(i)]
         }
-        _ if i >= state::WATER_DISPLACEMENT => {
-            let k = state::FILTER + current + (i - state::WATER_DISPLACEMENT);
-            st(k..k + 1)
-        }
+        _ if i >= state::WATER_DISPLACEMENT => vec![state_of(
+            state::FILTER + gait::CURRENT + (i - state::WATER_DISPLACEMENT),
+        )],
         // Accelerations and powers.
-        _ => {
-            let mut d = shape_inputs();
-            d.extend(st(state::ORIENTATION..state::ENERGY_FLUID));
-            d
-        }
+        _ => loads(),
     }
+}
+
+/// What the output with value reference `vr` depends on (states 300.., inputs
+/// 100..), from the structure of `outputs_at` (crates/physics/src/swimmer.rs):
+/// None for a value reference that is not an output. The cycle count and
+/// metrics change only at events, so depend on no continuous known (FMI 2.0.4
+/// section 2.2.8: an empty list). Every other output is a function of the
+/// state and inputs at the same instant; none depends on the time.
+pub fn output_dependencies(vr: u32) -> Option<Vec<u32>> {
+    let v = variables::variables()
+        .iter()
+        .find(|v| v.value_reference == vr && v.causality == Causality::Output)?;
+    let component = |base: usize| {
+        let k = match v.name.as_bytes().last() {
+            Some(b'x') => 0,
+            Some(b'y') => 1,
+            _ => 2,
+        };
+        state_of(base + k)
+    };
+    let orientation = || states(state::ORIENTATION..state::VELOCITY);
+    let family = v.name.split('[').next().unwrap_or(v.name);
+    let deps: Vec<u32> = match family {
+        _ if v.variability == Variability::Discrete => Vec::new(),
+        "head.x" | "head.y" | "head.z" => vec![component(state::POSITION)],
+        "head.vx" | "head.vy" | "head.vz" => vec![component(state::VELOCITY)],
+        "energy.fluid" => vec![state_of(state::ENERGY_FLUID)],
+        "energy.actuation" => vec![state_of(state::ENERGY_ACTUATION)],
+        "head.heading" | "head.pitch" | "head.roll" => orientation().collect(),
+        "head.yaw_rate" | "head.pitch_rate" | "head.roll_rate" => orientation()
+            .chain(states(state::ANGULAR_VELOCITY..state::PHASE))
+            .collect(),
+        // The horizontal velocity in the horizontal nose direction.
+        "head.forward_speed" | "head.lateral_speed" => orientation()
+            .chain(states(state::VELOCITY..state::VELOCITY + 2))
+            .collect(),
+        "head.speed_through_water" => states(state::VELOCITY..state::ANGULAR_VELOCITY)
+            .chain(CURRENT.map(|k| state_of(state::FILTER + k)))
+            .collect(),
+        // The position of a point of the body: the head's pose and the shape.
+        "tail.x" | "tail.y" | "tail.z" | "com.x" | "com.y" | "com.z" => {
+            std::iter::once(component(state::POSITION))
+                .chain(orientation())
+                .chain(shape_value())
+                .collect()
+        }
+        // The body's velocities over ground: the head's, and the shape's value
+        // and rate (through the filters' rates and the phase's rate, the
+        // filtered frequency).
+        "energy.kinetic" => orientation()
+            .chain(states(state::VELOCITY..state::PHASE))
+            .chain(shape_value())
+            .chain(shape_filters().map(|k| state_of(state::FILTER_RATE + k)))
+            .chain([state_of(state::FILTER + gait::FREQUENCY)])
+            .collect(),
+        // The powers and the internal moments take the accelerations.
+        _ => loads(),
+    };
+    Some(deps)
 }
 
 /// A known of a directional derivative: a state or an input.
@@ -99,13 +178,12 @@ enum Known {
     Input([f64; N_FILTERS]),
 }
 
-/// An unknown: a derivative, a state-valued output or a power.
+/// An unknown: a derivative, a state or an output.
 #[derive(Clone, Copy)]
 enum Unknown {
     Derivative(usize),
     State(usize),
-    PowerFluid,
-    PowerActuation,
+    Output(fn(&Outputs) -> f64),
 }
 
 fn input_direction(inputs: &GaitInputs, set: fn(&mut GaitInputs, f64)) -> [f64; N_FILTERS] {
@@ -137,21 +215,14 @@ fn unknown(vr: u32) -> Result<Unknown, String> {
     if (FIRST_STATE..FIRST_STATE + STATES as u32).contains(&vr) {
         return Ok(Unknown::State((vr - FIRST_STATE) as usize));
     }
-    let name = variables::find(VarType::Real, vr).map(|v| v.name);
-    match name {
-        Some("head.x") => Ok(Unknown::State(state::POSITION)),
-        Some("head.y") => Ok(Unknown::State(state::POSITION + 1)),
-        Some("head.z") => Ok(Unknown::State(state::POSITION + 2)),
-        Some("head.vx") => Ok(Unknown::State(state::VELOCITY)),
-        Some("head.vy") => Ok(Unknown::State(state::VELOCITY + 1)),
-        Some("head.vz") => Ok(Unknown::State(state::VELOCITY + 2)),
-        Some("energy.fluid") => Ok(Unknown::State(state::ENERGY_FLUID)),
-        Some("energy.actuation") => Ok(Unknown::State(state::ENERGY_ACTUATION)),
-        Some("power.fluid") => Ok(Unknown::PowerFluid),
-        Some("power.actuation") => Ok(Unknown::PowerActuation),
-        Some(other) => Err(format!(
-            "the directional derivative of {other} (value reference {vr}) is not provided: only derivatives, states, head.x/y/z, head.vx/vy/vz, energy.* and power.fluid/actuation"
-        )),
+    match variables::find(VarType::Real, vr) {
+        Some(v) => match v.access {
+            Access::Output { get } => Ok(Unknown::Output(get)),
+            _ => Err(format!(
+                "{} (value reference {vr}) is not an unknown of a directional derivative (a derivative, a continuous state or a Real output)",
+                v.name
+            )),
+        },
         None => Err(format!("unknown Real value reference {vr}")),
     }
 }
@@ -195,14 +266,14 @@ pub fn directional_derivative(
     };
     let TangentEvaluation {
         derivative,
-        evaluation,
+        outputs,
+        ..
     } = tangent.directional(swimmer.state(), &inputs.to_array(), &seed_y, &seed_u);
     for (out, u) in sensitivity.iter_mut().zip(unknowns) {
         *out = match u {
             Unknown::Derivative(i) => derivative[i],
             Unknown::State(i) => seed_y[i],
-            Unknown::PowerFluid => evaluation.power_fluid,
-            Unknown::PowerActuation => evaluation.power_actuation,
+            Unknown::Output(get) => get(&outputs),
         };
     }
     Ok(())

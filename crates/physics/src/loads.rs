@@ -53,12 +53,12 @@ pub fn actuation_power<T: Real>(shape: &Shape<T>, moment: &[Vec3<T>]) -> T {
 /// The components (C . t1, C . t2, C . t3) of the internal moment at abscissa x (m) in the
 /// section frame: torsion, bending in the vertical plane, bending in the horizontal
 /// plane. Each node's components are interpolated linearly between nodes, N m.
-pub fn moment_components_at(
+pub fn moment_components_at<T: Real>(
     geom: &Geometry,
-    frames: &[Mat3<f64>],
-    moment: &[Vec3<f64>],
+    frames: &[Mat3<T>],
+    moment: &[Vec3<T>],
     x: f64,
-) -> Vec3<f64> {
+) -> Vec3<T> {
     let p = (x / geom.h).clamp(0.0, geom.cells as f64);
     let i = (p.floor() as usize).min(geom.cells - 1);
     let frac = p - i as f64;

@@ -42,6 +42,12 @@ pub trait Real:
     /// self^p for self > 0.
     fn powf(self, p: f64) -> Self;
     fn is_finite(self) -> bool;
+    /// The angle of (x, y) = (`x`, self), rad in (-pi, pi].
+    fn atan2(self, x: Self) -> Self;
+    /// asin(self) for |self| <= 1, rad (the derivative is infinite at +-1).
+    fn asin(self) -> Self;
+    /// sqrt(self^2 + o^2) without overflow.
+    fn hypot(self, o: Self) -> Self;
 
     #[inline]
     fn zero() -> Self {
@@ -90,6 +96,18 @@ impl Real for f64 {
     fn is_finite(self) -> bool {
         f64::is_finite(self)
     }
+    #[inline]
+    fn atan2(self, x: Self) -> Self {
+        libm::atan2(self, x)
+    }
+    #[inline]
+    fn asin(self) -> Self {
+        libm::asin(self)
+    }
+    #[inline]
+    fn hypot(self, o: Self) -> Self {
+        libm::hypot(self, o)
+    }
 }
 
 /// Dual numbers: the arithmetic is num-dual's; the elementary functions apply
@@ -127,6 +145,26 @@ impl Real for Dual64 {
     #[inline]
     fn is_finite(self) -> bool {
         self.re.is_finite() && self.eps.is_finite()
+    }
+    #[inline]
+    fn atan2(self, x: Self) -> Self {
+        let r2 = x.re * x.re + self.re * self.re;
+        Dual64::new(
+            libm::atan2(self.re, x.re),
+            (x.re * self.eps - self.re * x.eps) / r2,
+        )
+    }
+    #[inline]
+    fn asin(self) -> Self {
+        Dual64::new(
+            libm::asin(self.re),
+            self.eps / (1.0 - self.re * self.re).sqrt(),
+        )
+    }
+    #[inline]
+    fn hypot(self, o: Self) -> Self {
+        let h = libm::hypot(self.re, o.re);
+        Dual64::new(h, (self.re * self.eps + o.re * o.eps) / h)
     }
 }
 

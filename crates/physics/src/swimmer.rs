@@ -16,7 +16,7 @@ use super::geometry::half_axes;
 use super::integrator::{Dopri5, OdeSystem};
 use super::kinematics::HeadState;
 use super::loads;
-use super::math::{Mat3, Quat, Vec3};
+use super::math::{Mat3, Quat, Real, Vec3};
 use super::outputs::{BENDING_STATIONS, Outputs};
 use super::params::{GaitInputs, Params, Tunables};
 
@@ -457,66 +457,103 @@ impl Swimmer {
     }
 
     fn compute_outputs(&self, head: &HeadState, e: &Evaluation) -> Outputs {
-        let g = &self.dynamics.geom;
-        let w = &self.dynamics.work;
-        let tail = head.r0 + head.to_world(w.shape.xi[g.cells]);
-        let com = head.r0 + self.dynamics.centre_of_mass_offset(head);
-        let attitude = Attitude::of(head);
-        let unwrapped = attitude.unwrap(self.unwrapped);
-        let (forward, lateral) = horizontal_components(head.v0, &head.frame);
-        let current = Vec3::from_slice(&self.y[state::FILTER + gait::CURRENT..][..3]);
-        let cycle = self.tracker.last().copied().unwrap_or_default();
-        let stations: [f64; BENDING_STATIONS] =
-            std::array::from_fn(|i| (i + 1) as f64 * g.length / (BENDING_STATIONS + 1) as f64);
-        let moments = self.internal_moments(&stations);
-        Outputs {
+        let discrete = Discrete {
             time: self.time,
-            head_x: head.r0.x,
-            head_y: head.r0.y,
-            head_z: head.r0.z,
-            heading: unwrapped.heading,
-            pitch: attitude.pitch,
-            roll: unwrapped.roll,
-            head_vx: head.v0.x,
-            head_vy: head.v0.y,
-            head_vz: head.v0.z,
-            forward_speed: forward,
-            lateral_speed: lateral,
-            speed_through_water: (head.v0 - current).norm(),
-            yaw_rate: attitude.yaw_rate,
-            pitch_rate: attitude.pitch_rate,
-            roll_rate: attitude.roll_rate,
-            tail_x: tail.x,
-            tail_y: tail.y,
-            tail_z: tail.z,
-            com_x: com.x,
-            com_y: com.y,
-            com_z: com.z,
-            power_fluid: e.power_fluid,
-            power_actuation: e.power_actuation,
-            energy_fluid: self.y[state::ENERGY_FLUID],
-            energy_actuation: self.y[state::ENERGY_ACTUATION],
-            kinetic_energy: self.diagnostics.kinetic_energy,
-            cycle_count: self.tracker.completed(),
-            cycle_mean_speed: cycle.mean_speed,
-            cycle_mean_ground_speed: cycle.mean_ground_speed,
-            cycle_mean_power: cycle.mean_power,
-            cycle_efficiency: cycle.efficiency,
-            cycle_strouhal: cycle.strouhal,
-            bending: std::array::from_fn(|i| moments[i][2]),
-            pitch_bending: std::array::from_fn(|i| moments[i][1]),
-            torsion: std::array::from_fn(|i| moments[i][0]),
-        }
+            unwrapped: self.unwrapped,
+            cycle: self.tracker.last().copied().unwrap_or_default(),
+            completed: self.tracker.completed(),
+        };
+        outputs_at(
+            &self.dynamics,
+            &self.y,
+            head,
+            e,
+            self.diagnostics.kinetic_energy,
+            &discrete,
+        )
+    }
+}
+
+/// What the outputs take from outside the state: the time, the branches of the
+/// unwrapped angles and the last completed cycle (constant between events).
+pub(crate) struct Discrete {
+    pub time: f64,
+    pub unwrapped: Unwrapped,
+    pub cycle: CycleMetrics,
+    pub completed: u64,
+}
+
+/// The outputs at state `y` from the dynamics' evaluation `e` there, whose
+/// buffers its workspace still holds (fmu-interface.md "Outputs", spec-3d
+/// section 10), over any scalar: with dual numbers, their directional derivatives.
+pub(crate) fn outputs_at<T: Real>(
+    dynamics: &Dynamics<T>,
+    y: &State<T>,
+    head: &HeadState<T>,
+    e: &Evaluation<T>,
+    kinetic_energy: T,
+    discrete: &Discrete,
+) -> Outputs<T> {
+    let g = &dynamics.geom;
+    let w = &dynamics.work;
+    let tail = head.r0 + head.to_world(w.shape.xi[g.cells]);
+    let com = head.r0 + dynamics.centre_of_mass_offset(head);
+    let attitude = Attitude::of(head);
+    let (heading, roll) = attitude.unwrapped_angles(discrete.unwrapped);
+    let (forward, lateral) = horizontal_components(head.v0, &head.frame);
+    let current = Vec3::from_slice(&y[state::FILTER + gait::CURRENT..][..3]);
+    let cycle = &discrete.cycle;
+    let moments: [Vec3<T>; BENDING_STATIONS] = std::array::from_fn(|i| {
+        let x = (i + 1) as f64 * g.length / (BENDING_STATIONS + 1) as f64;
+        loads::moment_components_at(g, &w.shape.node_frame, &w.internal_moment, x)
+    });
+    Outputs {
+        time: discrete.time,
+        head_x: head.r0.x,
+        head_y: head.r0.y,
+        head_z: head.r0.z,
+        heading,
+        pitch: attitude.pitch,
+        roll,
+        head_vx: head.v0.x,
+        head_vy: head.v0.y,
+        head_vz: head.v0.z,
+        forward_speed: forward,
+        lateral_speed: lateral,
+        speed_through_water: (head.v0 - current).norm(),
+        yaw_rate: attitude.yaw_rate,
+        pitch_rate: attitude.pitch_rate,
+        roll_rate: attitude.roll_rate,
+        tail_x: tail.x,
+        tail_y: tail.y,
+        tail_z: tail.z,
+        com_x: com.x,
+        com_y: com.y,
+        com_z: com.z,
+        power_fluid: e.power_fluid,
+        power_actuation: e.power_actuation,
+        energy_fluid: y[state::ENERGY_FLUID],
+        energy_actuation: y[state::ENERGY_ACTUATION],
+        kinetic_energy,
+        cycle_count: discrete.completed,
+        cycle_mean_speed: T::cst(cycle.mean_speed),
+        cycle_mean_ground_speed: T::cst(cycle.mean_ground_speed),
+        cycle_mean_power: T::cst(cycle.mean_power),
+        cycle_efficiency: T::cst(cycle.efficiency),
+        cycle_strouhal: T::cst(cycle.strouhal),
+        bending: moments.map(|m| m.z),
+        pitch_bending: moments.map(|m| m.y),
+        torsion: moments.map(|m| m.x),
     }
 }
 
 /// The head velocity's components along the horizontal nose direction and
 /// across it (to the nose's left), m/s (spec-3d section 10).
-fn horizontal_components(v: Vec3<f64>, frame: &Mat3<f64>) -> (f64, f64) {
+fn horizontal_components<T: Real>(v: Vec3<T>, frame: &Mat3<T>) -> (T, T) {
     let nose = -frame.c[0];
-    let norm = libm::hypot(nose.x, nose.y);
-    if norm == 0.0 {
-        return (0.0, 0.0);
+    let norm = nose.x.hypot(nose.y);
+    if norm.re() == 0.0 {
+        return (T::zero(), T::zero());
     }
     let (cx, sx) = (nose.x / norm, nose.y / norm);
     (v.x * cx + v.y * sx, -v.x * sx + v.y * cx)

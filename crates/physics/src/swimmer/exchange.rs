@@ -11,13 +11,14 @@
 //! its dense output.
 use num_dual::Dual64;
 
-use super::{State, Swimmer, state};
+use super::{Discrete, State, Swimmer, outputs_at, state};
 use crate::ModelError;
-use crate::attitude::Attitude;
-use crate::cycle::{Crossing, SAMPLES_PER_CYCLE};
+use crate::attitude::{Attitude, Unwrapped};
+use crate::cycle::{Crossing, CycleMetrics, SAMPLES_PER_CYCLE};
 use crate::dynamics::{Dynamics, Evaluation};
 use crate::gait::N_FILTERS;
 use crate::math::Real;
+use crate::outputs::Outputs;
 use crate::params::Params;
 
 /// The phase step between two cycle samples, rad.
@@ -28,6 +29,20 @@ pub fn sample_index(phase: f64) -> i64 {
     libm::floor(phase / SAMPLE_LEVEL) as i64
 }
 
+/// The outputs' parts that are constant between events: their values do not
+/// matter to a tangent (the branch of an unwrapped angle is a constant offset).
+fn constant_parts() -> Discrete {
+    Discrete {
+        time: 0.0,
+        unwrapped: Unwrapped {
+            heading: 0.0,
+            roll: 0.0,
+        },
+        cycle: CycleMetrics::default(),
+        completed: 0,
+    }
+}
+
 /// Forward-mode derivatives of the right-hand side: the dynamics over dual
 /// numbers, kept for the parameters it was built with.
 pub struct Tangent {
@@ -35,10 +50,13 @@ pub struct Tangent {
     dynamics: Dynamics<Dual64>,
 }
 
-/// The tangent of one evaluation: d(dy/dt) and d(evaluation) along a seed.
+/// The tangent of one evaluation: d(dy/dt), d(evaluation) and d(outputs) along a seed.
 pub struct TangentEvaluation {
     pub derivative: State,
     pub evaluation: Evaluation<f64>,
+    /// The directional derivative of every output (0 for the cycle metrics,
+    /// which change only at events).
+    pub outputs: Outputs,
 }
 
 impl Tangent {
@@ -55,7 +73,7 @@ impl Tangent {
     }
 
     /// One dual evaluation at (y, u) seeded with (dy, du): the exact directional
-    /// derivative of the right-hand side and of the loads and powers.
+    /// derivative of the right-hand side, of the loads and powers and of the outputs.
     pub fn directional(
         &mut self,
         y: &State,
@@ -67,8 +85,19 @@ impl Tangent {
         let ud: [Dual64; N_FILTERS] = std::array::from_fn(|i| Dual64::new(u[i], seed_u[i]));
         let mut dyd = [Dual64::cst(0.0); state::LEN];
         let e = self.dynamics.evaluate(&yd, &ud, &mut dyd);
+        let head = Dynamics::head_state(&yd);
+        let kinetic_energy = self.dynamics.kinetic_energy();
+        let outputs = outputs_at(
+            &self.dynamics,
+            &yd,
+            &head,
+            &e,
+            kinetic_energy,
+            &constant_parts(),
+        );
         let v3 = |v: crate::math::Vec3<Dual64>| crate::math::Vec3::new(v.x.eps, v.y.eps, v.z.eps);
         TangentEvaluation {
+            outputs: outputs.tangent(),
             derivative: std::array::from_fn(|i| dyd[i].eps),
             evaluation: Evaluation {
                 head_acceleration: v3(e.head_acceleration),
