@@ -7,20 +7,27 @@ automatic differentiation inside the FMU) on the Model Exchange interface.
    (phi = 2 pi k), the start of the reference cycle.
 2. A(t), B(t), C(t), D(t) at samples of that cycle, as python-control state-space
    models: the states are the FMU's 45 continuous states, the inputs its 13 gait
-   inputs, the outputs head.vx, head.vy, power.fluid (from the FMU) and the heading
-   (whose map from the quaternion is differentiated here, analytically).
+   inputs, the outputs those of OUTPUTS (heading, pitch, roll, yaw rate, depth,
+   velocities, fluid power), every row a directional derivative of the FMU.
 3. The monodromy matrix Phi(T): the variational equation dPhi/dt = A(t) Phi over one
    period, each column one directional derivative per right-hand side; its
-   eigenvalues are the Floquet multipliers.
+   eigenvalues are the Floquet multipliers, sorted into stable, neutral (the
+   symmetries and the integrals the dynamics does not feed back) and unstable.
 4. The cycle-averaged gain from gait.turn_curvature to the heading rate: the
    linear cycle map x_{k+1} = Phi x_k + Gamma u (Gamma the period's response to a
    held input) iterated until the heading grows by the same amount every cycle;
    compared with the step-response identification of examples/heading_control.py.
 
-    .venv/bin/python examples/linearize.py [--fmu target/fmu/EelSwimmer.fmu] [--out out]
+    .venv/bin/python examples/linearize.py [--fmu target/fmu/EelSwimmer.fmu] [--out out] [--checks]
 
 writes out/linearize.png (the multipliers and the heading response) and
-out/linearize.json, and prints the multipliers grouped by what they mean.
+out/linearize.json, and prints the multipliers grouped by what they mean. With
+--checks (about ten minutes more) it also checks that the out-of-plane multipliers
+are the model's and not the method's: their convergence with the variational
+equation's tolerance and the cycle's starting phase, a nonlinear simulation from a
+small perturbation along the unstable mode (Model Exchange) and from a small initial
+roll or pitch (the Co-Simulation FMU), and their change with body.ballast_offset and
+fluid.gravity; into out/linearize_checks.json.
 """
 from __future__ import annotations
 
@@ -43,7 +50,10 @@ SETTLE = 15.0  # s: start-up of the straight swim (20 periods)
 SAMPLES = 16  # A(t)..D(t) samples along the cycle
 RTOL, ATOL = 1e-10, 1e-12
 HEADING_CONTROL_K = -0.87  # rad/s per 1/m: examples/heading_control.py's identification
-OUTPUTS = ["head.vx", "head.vy", "power.fluid"]
+OUTPUTS = ["head.heading", "head.pitch", "head.roll", "head.yaw_rate", "head.z", "head.vx",
+           "head.vy", "power.fluid"]
+# |mu - 1| below this: neutral (the integration's error is about 1e-8 of Phi).
+NEUTRAL = 1e-6
 # The state layout (crates/physics/src/dynamics.rs, module state).
 POSITION, QUATERNION, VELOCITY, OMEGA, PHASE, FILTER = 0, 3, 7, 10, 13, 14
 N_FILTERS = 13
@@ -54,7 +64,7 @@ ENERGY, WATER = RATE + N_FILTERS, RATE + N_FILTERS + 2
 class Exchange:
     """EelSwimmer.fmu as an FMI 2.0 model-exchange instance in continuous-time mode."""
 
-    def __init__(self, fmu: Path):
+    def __init__(self, fmu: Path, start_values: dict[str, float] | None = None):
         self.md = read_model_description(str(fmu))
         self.unzipped = extract(str(fmu))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
@@ -68,6 +78,12 @@ class Exchange:
                              instanceName="linearize")
         self.fmu.instantiate()
         self.fmu.setupExperiment(startTime=0.0)
+        types = {v.name: v.type for v in self.md.modelVariables}
+        for name, value in (start_values or {}).items():
+            if types[name] == "Integer":
+                self.fmu.setInteger([self.vr[name]], [int(value)])
+            else:
+                self.fmu.setReal([self.vr[name]], [value])
         self.fmu.enterInitializationMode()
         self.fmu.exitInitializationMode()
         info = self.fmu.newDiscreteStates()
@@ -143,20 +159,15 @@ def state_space_along_the_cycle(m: Exchange, t0, x0, period) -> list[control.Sta
         b = m.jacobian(m.derivatives, m.inputs)
         c = m.jacobian(outputs, m.states)
         d = m.jacobian(outputs, m.inputs)
-        _, grad = heading_and_gradient(x[QUATERNION:QUATERNION + 4])
-        heading_row = np.zeros(m.n)
-        heading_row[QUATERNION:QUATERNION + 4] = grad
-        c = np.vstack([c, heading_row])
-        d = np.vstack([d, np.zeros(len(m.inputs))])
         # python-control's signal names allow no dots.
         names = [n.replace(".", "_") for n in m.input_names]
-        outputs_named = [n.replace(".", "_") for n in OUTPUTS] + ["heading"]
+        outputs_named = [n.replace(".", "_") for n in OUTPUTS]
         models.append(control.ss(a, b, c, d, inputs=names, outputs=outputs_named,
                                  name=f"eel_sample{len(models)}"))
     return models
 
 
-def monodromy(m: Exchange, t0, x0, period, input_vr) -> tuple[np.ndarray, np.ndarray]:
+def monodromy(m: Exchange, t0, x0, period, input_vr, rtol=1e-8) -> tuple[np.ndarray, np.ndarray]:
     """Phi(T) and Gamma (the period's response to a unit held input), integrated with the
     trajectory: each column of [Phi | Gamma] is one directional derivative per evaluation."""
     n = m.n
@@ -174,7 +185,7 @@ def monodromy(m: Exchange, t0, x0, period, input_vr) -> tuple[np.ndarray, np.nda
         return np.concatenate([dx, d_columns.T.ravel()])
 
     z0 = np.concatenate([x0, np.eye(n).ravel(), np.zeros(n)])
-    run = solve_ivp(rhs, (t0, t0 + period), z0, method="DOP853", rtol=1e-8, atol=1e-10)
+    run = solve_ivp(rhs, (t0, t0 + period), z0, method="DOP853", rtol=rtol, atol=rtol * 1e-2)
     columns = run.y[n:, -1].reshape(n + 1, n).T
     return columns[:, :n], columns[:, n]
 
@@ -222,43 +233,84 @@ def describe(multipliers, vectors, names) -> list[dict]:
     return rows
 
 
+# The neutral directions: the dynamics is invariant under a translation (x, y, z), a
+# rotation about the vertical (gravity's direction: the heading) and a shift along
+# the orbit (the phase), and does not feed back its integrals (E_f, E_act, the
+# water displacement's three components).
+NEUTRAL_EXPECTED = {"translation x, y, z": 3, "heading (rotation about e3)": 1,
+                    "phase (shift along the orbit)": 1, "energies E_f, E_act": 2,
+                    "water displacement": 3}
+
+
+def classify(rows) -> dict[str, list]:
+    """Unstable, neutral and stable multipliers."""
+    return {
+        "unstable": [r for r in rows if abs(r["mu"]) > 1 + NEUTRAL],
+        "neutral": [r for r in rows if abs(r["mu"] - 1) <= NEUTRAL],
+        "stable": [r for r in rows if abs(r["mu"]) < 1 - NEUTRAL],
+    }
+
+
+def plane(r) -> str:
+    return "in-plane" if r["planar"] > 0.5 else "out-of-plane"
+
+
+def floquet(m: Exchange, t0, x0, period, rtol=1e-8):
+    """Phi, Gamma and the multipliers (largest first) with their eigenvectors."""
+    phi, gamma = monodromy(m, t0, x0, period, m.vr["gait.turn_curvature"], rtol=rtol)
+    multipliers, vectors = np.linalg.eig(phi)
+    order = np.argsort(-np.abs(multipliers))
+    return phi, gamma, multipliers[order], vectors[:, order]
+
+
+def print_multipliers(rows):
+    print("Floquet multipliers (plane: share of the eigenvector in the horizontal plane):")
+    for r in rows:
+        mu = r["mu"]
+        print(f"  {mu.real:+.6f} {mu.imag:+.6f}i  |mu| = {abs(mu):.6f}  {plane(r):12s}  "
+              f"{', '.join(r['top'])}")
+    kinds = classify(rows)
+    print(f"unstable ({len(kinds['unstable'])}): " + ", ".join(
+        f"{abs(r['mu']):.4f} {plane(r)}" for r in kinds["unstable"]))
+    print(f"neutral ({len(kinds['neutral'])}, |mu - 1| <= {NEUTRAL:g}; expected "
+          f"{sum(NEUTRAL_EXPECTED.values())}: " + ", ".join(
+              f"{k} {n}" for k, n in NEUTRAL_EXPECTED.items()) + ")")
+    filters = [r for r in kinds["stable"] if abs(r["mu"]) < 1e-2]
+    others = [r for r in kinds["stable"] if abs(r["mu"]) >= 1e-2]
+    print(f"stable ({len(kinds['stable'])}): {len(filters)} of the gait filters "
+          f"(|mu| about {np.median([abs(r['mu']) for r in filters]):.2e}), and "
+          + ", ".join(f"{abs(r['mu']):.4f} {plane(r)}" for r in others))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--fmu", type=Path, default=DEFAULT_FMU)
     parser.add_argument("--out", type=Path, default=ROOT / "out")
+    parser.add_argument("--checks", action="store_true",
+                        help="check the unstable multipliers (about ten minutes more)")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
 
     m = Exchange(args.fmu)
     t0, x0, period = steady_cycle_start(m)
     m.set(t0, x0)
+    heading_vr = m.vr["head.heading"]
+    heading_row = m.jacobian([heading_vr], m.states)[0]
     heading0, grad = heading_and_gradient(x0[QUATERNION:QUATERNION + 4])
-    reported = m.fmu.getReal([m.vr["head.heading"]])[0]
+    reported = m.fmu.getReal([heading_vr])[0]
     assert abs(math.remainder(heading0 - reported, 2 * math.pi)) < 1e-12, (heading0, reported)
+    # The FMU's derivative of head.heading against the quaternion's, by hand.
+    assert np.allclose(heading_row[QUATERNION:QUATERNION + 4], grad, rtol=1e-12, atol=1e-14)
     print(f"steady straight swim: cycle from t = {t0:.4f} s, period T = {period:.6f} s")
 
     models = state_space_along_the_cycle(m, t0, x0, period)
     print(f"A(t), B(t), C(t), D(t): {len(models)} python-control models along the cycle, "
           f"{models[0].nstates} states, {models[0].ninputs} inputs, {models[0].noutputs} outputs")
 
-    turn = m.vr["gait.turn_curvature"]
-    phi, gamma = monodromy(m, t0, x0, period, turn)
+    phi, gamma, multipliers, vectors = floquet(m, t0, x0, period)
     np.savez(args.out / "linearize.npz", phi=phi, gamma=gamma, x0=x0, period=period)
-    multipliers, vectors = np.linalg.eig(phi)
-    order = np.argsort(-np.abs(multipliers))
-    multipliers, vectors = multipliers[order], vectors[:, order]
     rows = describe(multipliers, vectors, state_names(m))
-    print("Floquet multipliers (plane: share of the eigenvector in the horizontal plane):")
-    for r in rows:
-        mu = r["mu"]
-        print(f"  {mu.real:+.6f} {mu.imag:+.6f}i  |mu| = {abs(mu):.6f}  "
-              f"{'in-plane ' if r['planar'] > 0.5 else 'out-of-plane'}  {', '.join(r['top'])}")
-    unstable = [r for r in rows if abs(r["mu"]) > 1 + 1e-6]
-    neutral = [r for r in rows if abs(r["mu"] - 1) <= 1e-6]
-    print(f"{len(neutral)} neutral, {len(unstable)} unstable "
-          f"({', '.join('in-plane' if r['planar'] > 0.5 else 'out-of-plane' for r in unstable)})")
-    heading_row = np.zeros(m.n)
-    heading_row[QUATERNION:QUATERNION + 4] = grad
+    print_multipliers(rows)
     rates = heading_rate_per_cycle(phi, gamma, heading_row, period)
     # The window of heading_control.py's identification: 6 s after the step, here from
     # the 3rd cycle on (the first two carry the filter's and the body's transient).
@@ -269,16 +321,82 @@ def main():
     print(f"cycle-averaged gain turn_curvature -> heading rate (cycles 3 to {2 + len(window)}): "
           f"{gain:.4f} rad/s per 1/m (heading_control.py's step identification: about "
           f"{HEADING_CONTROL_K})")
+    kinds = classify(rows)
     (args.out / "linearize.json").write_text(json.dumps({
         "period": period,
         "multipliers": [{"re": r["mu"].real, "im": r["mu"].imag, "planar_share": r["planar"],
                          "dominant_states": r["top"]} for r in rows],
+        "counts": {k: len(v) for k, v in kinds.items()},
         "heading_rate_per_cycle": list(rates),
         "heading_rate_gain": gain,
     }, indent=2))
     plot(args.out / "linearize.png", rows, phi, gamma, heading_row, period)
+    if args.checks:
+        checks = check_instability(m, args.fmu, t0, x0, period, multipliers, vectors)
+        (args.out / "linearize_checks.json").write_text(json.dumps(checks, indent=2))
     m.fmu.terminate()
     m.fmu.freeInstance()
+
+
+def top_multipliers(multipliers, n=3) -> list[str]:
+    return [f"{mu.real:+.6f}{mu.imag:+.6f}i" for mu in multipliers[:n]]
+
+
+def check_instability(m: Exchange, fmu: Path, t0, x0, period, multipliers, vectors) -> dict:
+    """Whether the unstable multipliers are the model's: each check prints and returns
+    the largest multipliers (or growth factors per cycle)."""
+    checks = {"reference": top_multipliers(multipliers)}
+    print("checks of the unstable multipliers:")
+    for rtol in [1e-6, 1e-10]:
+        mus = floquet(m, t0, x0, period, rtol=rtol)[2]
+        checks[f"variational rtol {rtol:g}"] = top_multipliers(mus)
+    run = solve_ivp(m.derivative, (t0, t0 + period / 4), x0, method="DOP853", rtol=RTOL,
+                    atol=ATOL)
+    mus = floquet(m, run.t[-1], run.y[:, -1], period)[2]
+    checks["cycle started a quarter period later"] = top_multipliers(mus)
+    checks["nonlinear ME, growth per cycle along the unstable mode"] = nonlinear_growth(
+        m, t0, x0, period, np.real(vectors[:, 0]))
+    checks.update(co_simulation_growth(fmu, period))
+    for start in [{"body.ballast_offset": 0.0}, {"body.ballast_offset": 0.02},
+                  {"body.ballast_offset": 0.05}, {"fluid.gravity": 0.0}]:
+        other = Exchange(fmu, start)
+        t1, x1, p1 = steady_cycle_start(other)
+        checks[", ".join(f"{k} = {v}" for k, v in start.items())] = top_multipliers(
+            floquet(other, t1, x1, p1)[2])
+        other.fmu.terminate()
+        other.fmu.freeInstance()
+    for name, value in checks.items():
+        print(f"  {name}: {value}")
+    return checks
+
+
+def nonlinear_growth(m: Exchange, t0, x0, period, mode, eps=1e-7, cycles=5) -> list[str]:
+    """The perturbation's projection on `mode` after each cycle, over the previous one,
+    from the nonlinear equations (two runs: the orbit and the perturbed one)."""
+    mode = mode / np.max(np.abs(mode))
+    times = t0 + period * np.arange(cycles + 1)
+    runs = [solve_ivp(m.derivative, (t0, times[-1]), x, method="DOP853", rtol=1e-11,
+                      atol=1e-13, t_eval=times) for x in (x0, x0 + eps * mode)]
+    projection = mode @ (runs[1].y - runs[0].y) / (mode @ mode)
+    return [f"{projection[k + 1] / projection[k]:.4f}" for k in range(cycles)]
+
+
+def co_simulation_growth(fmu: Path, period, stop=18.0) -> dict:
+    """The Co-Simulation FMU from rest with an initial roll (or pitch) of 1e-9 rad: the
+    growth per cycle of the largest |roll| (|pitch|), cycles 16 to 20 (after the
+    start-up, before the perturbation is large)."""
+    from fmpy import simulate_fmu
+
+    growth = {}
+    for start, name in [("initial.roll", "head.roll"), ("initial.pitch", "head.pitch")]:
+        r = simulate_fmu(str(fmu), fmi_type="CoSimulation", stop_time=stop, output_interval=0.01,
+                         start_values={start: 1e-9}, output=[name])
+        t = r["time"]
+        peaks = [np.max(np.abs(r[name][(t >= k * period) & (t < (k + 1) * period)]))
+                 for k in range(int(stop / period))]
+        growth[f"co-simulation, {start} = 1e-9: growth of |{name}| per cycle, cycles 16-20"] = [
+            f"{peaks[k + 1] / peaks[k]:.4f}" for k in range(15, 20)]
+    return growth
 
 
 def plot(path: Path, rows, phi, gamma, heading_row, period):

@@ -71,3 +71,63 @@ def test_forward_euler_agrees_with_co_simulation_to_first_order(fmu_path, co_sim
         assert _worst(cs, me, name) <= 2.5e-3, name
     assert me["cycle.count"][-1] == cs["cycle.count"][-1]
     assert me["cycle.mean_speed"][-1] == pytest.approx(cs["cycle.mean_speed"][-1], rel=1e-2)
+
+
+def test_outputs_declare_their_dependencies_as_fmpy_reads_them(fmu_path):
+    """Every output of <ModelStructure><Outputs> lists its dependencies: the cycle
+    metrics (discrete, changing only at events) none, every other output some
+    states or inputs."""
+    md = read_model_description(fmu_path)
+    assert md.coSimulation.providesDirectionalDerivative
+    states = {d.variable.derivative for d in md.derivatives}
+    assert len(md.outputs) == sum(v.causality == "output" for v in md.modelVariables)
+    for unknown in md.outputs:
+        v = unknown.variable
+        if v.variability == "discrete":
+            assert unknown.dependencies == [], v.name
+        else:
+            assert unknown.dependencies, v.name
+        for known in unknown.dependencies:
+            assert known in states or known.causality == "input", (v.name, known.name)
+
+
+def test_co_simulation_directional_derivatives_through_fmpy_match_central_differences(fmu_path):
+    """fmi2GetDirectionalDerivative on the Co-Simulation interface (fmpy's FMU2Slave)
+    after 0.5 s: d(outputs)/d(gait inputs) against central differences through
+    fmi2SetReal at the same communication point."""
+    from fmpy import extract
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(fmu_path)
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu_path),
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="cs_dd")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    t = 0.0
+    for _ in range(50):
+        fmu.doStep(t, 0.01)
+        t += 0.01
+    outputs = [u.variable.valueReference for u in md.outputs if u.variable.type == "Real"]
+    inputs = {v.name: v.valueReference for v in md.modelVariables if v.causality == "input"}
+    worst = 0.0
+    for name in ["gait.amplitude", "gait.turn_curvature", "gait.pitch_amplitude"]:
+        vr = inputs[name]
+        u0 = fmu.getReal([vr])[0]
+        exact = np.array(fmu.getDirectionalDerivative(outputs, [vr], [1.0]))
+        h = 1e-6
+        fmu.setReal([vr], [u0 + h])
+        plus = np.array(fmu.getReal(outputs))
+        fmu.setReal([vr], [u0 - h])
+        minus = np.array(fmu.getReal(outputs))
+        fmu.setReal([vr], [u0])
+        fd = (plus - minus) / (2 * h)
+        floor = 1e-6 * max(np.max(np.abs(exact)), 1e-300)
+        relative = np.abs(exact - fd) / np.maximum(np.maximum(np.abs(fd), np.abs(exact)), floor)
+        assert np.max(relative) < 1e-6, (name, np.argmax(relative))
+        assert np.any(exact != 0.0), name
+        worst = max(worst, float(np.max(relative)))
+    print(f"co-simulation directional derivatives vs central differences: worst {worst:.1e}")
+    fmu.terminate()
+    fmu.freeInstance()
