@@ -46,7 +46,10 @@ from scipy.integrate import solve_ivp
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_FMU = ROOT / "target" / "fmu" / "EelSwimmer.fmu"
 
-SETTLE = 15.0  # s: start-up of the straight swim (20 periods)
+# s: start-up of the straight swim (40 periods). After 15 s the slowest in-plane
+# transient (0.77 per cycle) still moved the out-of-plane multipliers by 1 %; after
+# 30 s a cycle started a quarter period later gives them to 6 digits.
+SETTLE = 30.0
 SAMPLES = 16  # A(t)..D(t) samples along the cycle
 RTOL, ATOL = 1e-10, 1e-12
 HEADING_CONTROL_K = -0.87  # rad/s per 1/m: examples/heading_control.py's identification
@@ -134,7 +137,9 @@ def steady_cycle_start(m: Exchange) -> tuple[float, np.ndarray, float]:
     x0 = m.state()
     run = solve_ivp(m.derivative, (0.0, SETTLE), x0, method="DOP853", rtol=RTOL, atol=ATOL)
     t, x = run.t[-1], run.y[:, -1]
-    target = 2 * math.pi * math.ceil(x[PHASE] / (2 * math.pi))
+    # The first crossing at least a quarter cycle ahead: not one that round-off at
+    # SETTLE (a whole number of periods) puts just ahead of or behind the start.
+    target = 2 * math.pi * math.ceil(x[PHASE] / (2 * math.pi) + 0.25)
 
     def crossing(t, x):
         return x[PHASE] - target
