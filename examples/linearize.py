@@ -46,10 +46,11 @@ from scipy.integrate import solve_ivp
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_FMU = ROOT / "target" / "fmu" / "EelSwimmer.fmu"
 
-# s: start-up of the straight swim (40 periods). After 15 s the slowest in-plane
-# transient (0.77 per cycle) still moved the out-of-plane multipliers by 1 %; after
-# 30 s a cycle started a quarter period later gives them to 6 digits.
-SETTLE = 30.0
+# s: start-up of the straight swim (60 periods). After 15 s the slowest planar
+# transient (0.77 per cycle) still moved the out-of-plane multipliers by 1 % from one
+# cycle to the next; from 30 s on they agree to 5e-5, and a cycle started a quarter
+# period later gives them to 6 digits.
+SETTLE = 45.0
 SAMPLES = 16  # A(t)..D(t) samples along the cycle
 RTOL, ATOL = 1e-10, 1e-12
 HEADING_CONTROL_K = -0.87  # rad/s per 1/m: examples/heading_control.py's identification
@@ -240,11 +241,12 @@ def describe(multipliers, vectors, names) -> list[dict]:
 
 # The neutral directions: the dynamics is invariant under a translation (x, y, z), a
 # rotation about the vertical (gravity's direction: the heading) and a shift along
-# the orbit (the phase), and does not feed back its integrals (E_f, E_act, the
-# water displacement's three components).
+# the orbit (the phase), reads the quaternion's direction only (its norm is kept),
+# and does not feed back its integrals (E_f, E_act, the water displacement's three
+# components).
 NEUTRAL_EXPECTED = {"translation x, y, z": 3, "heading (rotation about e3)": 1,
-                    "phase (shift along the orbit)": 1, "energies E_f, E_act": 2,
-                    "water displacement": 3}
+                    "phase (shift along the orbit)": 1, "quaternion norm": 1,
+                    "energies E_f, E_act": 2, "water displacement": 3}
 
 
 def classify(rows) -> dict[str, list]:
