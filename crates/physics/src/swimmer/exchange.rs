@@ -11,14 +11,15 @@
 //! its dense output.
 use num_dual::Dual64;
 
-use super::{State, Swimmer, state};
+use super::{Discrete, State, Swimmer, outputs_at, state};
 use crate::ModelError;
-use crate::attitude::Attitude;
-use crate::cycle::{Crossing, SAMPLES_PER_CYCLE};
+use crate::attitude::{Attitude, Unwrapped};
+use crate::cycle::{Crossing, CycleMetrics, SAMPLES_PER_CYCLE};
 use crate::dynamics::{Dynamics, Evaluation};
 use crate::gait::N_FILTERS;
 use crate::kinematics::Shape;
 use crate::math::Real;
+use crate::outputs::Outputs;
 use crate::params::Params;
 
 /// The phase step between two cycle samples, rad.
@@ -27,6 +28,20 @@ pub const SAMPLE_LEVEL: f64 = std::f64::consts::TAU / SAMPLES_PER_CYCLE as f64;
 /// The phase-level index just at or below `phase` (the last sample passed).
 pub fn sample_index(phase: f64) -> i64 {
     libm::floor(phase / SAMPLE_LEVEL) as i64
+}
+
+/// The outputs' parts that are constant between events: their values do not
+/// matter to a tangent (the branch of an unwrapped angle is a constant offset).
+fn constant_parts() -> Discrete {
+    Discrete {
+        time: 0.0,
+        unwrapped: Unwrapped {
+            heading: 0.0,
+            roll: 0.0,
+        },
+        cycle: CycleMetrics::default(),
+        completed: 0,
+    }
 }
 
 /// Forward-mode derivatives of the right-hand side: the dynamics over dual
@@ -45,10 +60,13 @@ fn moves_shape(seed_y: &State, seed_u: &[f64; N_FILTERS]) -> bool {
     shape_states.iter().chain(seed_u).any(|&s| s != 0.0)
 }
 
-/// The tangent of one evaluation: d(dy/dt) and d(evaluation) along a seed.
+/// The tangent of one evaluation: d(dy/dt), d(evaluation) and d(outputs) along a seed.
 pub struct TangentEvaluation {
     pub derivative: State,
     pub evaluation: Evaluation<f64>,
+    /// The directional derivative of every output (0 for the cycle metrics,
+    /// which change only at events).
+    pub outputs: Outputs,
 }
 
 impl Tangent {
@@ -67,9 +85,9 @@ impl Tangent {
     }
 
     /// One dual evaluation at (y, u) seeded with (dy, du): the exact directional
-    /// derivative of the right-hand side and of the loads and powers. A seed that
-    /// moves neither the phase, nor a filter, nor an input leaves the shape as it is:
-    /// the shape is then computed over f64 and taken as constant.
+    /// derivative of the right-hand side, of the loads and powers and of the outputs.
+    /// A seed that moves neither the phase, nor a filter, nor an input leaves the
+    /// shape as it is: the shape is then computed over f64 and taken as constant.
     pub fn directional(
         &mut self,
         y: &State,
@@ -87,8 +105,19 @@ impl Tangent {
             self.dynamics
                 .evaluate_on_shape(&yd, &ud, &self.shape, &mut dyd)
         };
+        let head = Dynamics::head_state(&yd);
+        let kinetic_energy = self.dynamics.kinetic_energy();
+        let outputs = outputs_at(
+            &self.dynamics,
+            &yd,
+            &head,
+            &e,
+            kinetic_energy,
+            &constant_parts(),
+        );
         let v3 = |v: crate::math::Vec3<Dual64>| crate::math::Vec3::new(v.x.eps, v.y.eps, v.z.eps);
         TangentEvaluation {
+            outputs: outputs.tangent(),
             derivative: std::array::from_fn(|i| dyd[i].eps),
             evaluation: Evaluation {
                 head_acceleration: v3(e.head_acceleration),
