@@ -30,6 +30,7 @@ use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesStart, Event};
 
 use eelswimmer::fmu::arrays::{self, ArrayVariable};
+use eelswimmer::fmu::exchange;
 use eelswimmer::fmu::variables as table;
 
 use crate::rules::{causality_str, variability_str};
@@ -350,8 +351,13 @@ fn model_structure(w: &mut W, md: &ModelDescription, vars: &[Variable3]) {
     let scalars: Vec<ScalarVariable> = vars.iter().map(|v| v.variable.clone()).collect();
     open(w, "ModelStructure");
     for i in rules::output_indices(&scalars) {
-        let vr = scalars[i - 1].value_reference.to_string();
-        empty(w, "Output", &[("valueReference", vr)]);
+        let vr = scalars[i - 1].value_reference;
+        let mut attrs = vec![("valueReference", vr.to_string())];
+        if let Some(deps) = output_dependencies(vr) {
+            let refs: Vec<String> = deps.iter().map(u32::to_string).collect();
+            attrs.push(("dependencies", refs.join(" ")));
+        }
+        empty(w, "Output", &attrs);
     }
     for d in &md.derivatives {
         let mut attrs = vec![(
@@ -376,6 +382,23 @@ fn model_structure(w: &mut W, md: &ModelDescription, vars: &[Variable3]) {
         empty(w, "EventIndicator", &[("valueReference", vr)]);
     }
     close(w, "ModelStructure");
+}
+
+/// An FMI 3 output's dependencies, by value reference: the union of its
+/// elements' (for an array) as the FMI 2 description declares them, each known
+/// that is an array's element named by its array.
+fn output_dependencies(vr: u32) -> Option<Vec<u32>> {
+    let elements = match arrays::find(vr) {
+        Some(a) => a.element_references.clone(),
+        None => vec![vr],
+    };
+    let mut deps = std::collections::BTreeSet::new();
+    for e in elements {
+        for known in exchange::output_dependencies(e)? {
+            deps.insert(array_of(known).map_or(known, |a| a.value_reference));
+        }
+    }
+    Some(deps.into_iter().collect())
 }
 
 #[cfg(test)]
@@ -436,7 +459,7 @@ mod tests {
         assert!(xml.contains(r#"<Dimension start="9"/>"#));
         assert!(xml.contains(r#"name="time" valueReference="0""#));
         assert!(xml.contains(r#"canGetAndSetFMUState="true""#));
-        assert!(xml.contains(r#"<Output valueReference="500"/>"#));
+        assert!(xml.contains(r#"<Output valueReference="500" dependencies="#));
         assert!(xml.contains(r#"<InitialUnknown valueReference="502"/>"#));
         // An input array starts with every element's start value.
         assert!(xml.contains(r#"name="gait.curvature" valueReference="503""#));
@@ -488,5 +511,39 @@ mod tests {
             .map(|i| (exchange::FIRST_DERIVATIVE + i as u32).to_string())
             .collect();
         assert_eq!(order, expected);
+    }
+
+    /// Every `<Output>` carries FMI 2's dependencies by value reference, an
+    /// array's the union of its elements', an array element named by its array.
+    #[test]
+    fn outputs_carry_their_dependencies_by_value_reference() {
+        let xml = model_description3_xml();
+        let head_x = table::variables()
+            .iter()
+            .find(|v| v.name == "head.x")
+            .expect("head.x")
+            .value_reference;
+        let deps = exchange::output_dependencies(head_x).expect("an output");
+        let text: Vec<String> = deps.iter().map(u32::to_string).collect();
+        let expected = format!(
+            r#"<Output valueReference="{head_x}" dependencies="{}"/>"#,
+            text.join(" ")
+        );
+        assert!(xml.contains(&expected), "{expected}");
+        let count = table::variables()
+            .iter()
+            .find(|v| v.name == "cycle.count")
+            .expect("cycle.count")
+            .value_reference;
+        assert!(xml.contains(&format!(
+            r#"<Output valueReference="{count}" dependencies=""/>"#
+        )));
+        let torques = output_dependencies(500).expect("torque.bending");
+        assert!(!torques.is_empty());
+        assert!(torques.iter().all(|&k| array_of(k).is_none() || k >= 500));
+        assert_eq!(
+            xml.matches("<Output ").count(),
+            xml.matches("<Output valueReference=").count()
+        );
     }
 }
