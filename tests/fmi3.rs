@@ -943,7 +943,8 @@ fn the_model_exchange_state_machine_is_enforced_and_illegal_calls_leave_the_inst
     assert_eq!(bits(&f.dx()), bits(&dx));
     // A wrong length names the argument and changes nothing.
     assert_eq!(f.set_x(&x0[..3]), ERROR);
-    assert!(f.last_message().contains("nx = 3, but the model has 45"));
+    let expected = format!("nx = 3, but the model has {STATES}");
+    assert!(f.last_message().contains(&expected), "{}", f.last_message());
     assert_eq!(bits(&f.x()), bits(&x0));
     // Time and event indicator read as variables.
     assert_eq!(f.set_time(0.25), OK);

@@ -409,7 +409,7 @@ fn build_darwin_universal() -> Result<PathBuf, String> {
 /// The interfaces of each archive and how they are tested (the same text in
 /// both archives' pages, so a reader of either knows of the other).
 const INTERFACES_HTML: &str = "<h2>Interfaces</h2>\n<ul>\n\
-<li><code>EelSwimmer.fmu</code>: FMI 2.0 Co-Simulation and Model Exchange (45 continuous \
+<li><code>EelSwimmer.fmu</code>: FMI 2.0 Co-Simulation and Model Exchange (67 continuous \
 states, one event indicator, exact directional derivatives), one binary per platform. \
 Tested with fmpy (Co-Simulation; Model Exchange with CVode and Euler), libcosim and \
 fmi-sim (Co-Simulation), and the project's C and Rust importers.</li>\n\

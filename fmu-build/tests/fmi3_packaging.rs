@@ -80,6 +80,8 @@ fn every_platform_goes_to_its_fmi3_folder_after_linux64_and_the_page_lists_exact
             "binaries/x86_64-darwin/EelSwimmer.dylib",
             DOC_ENTRY,
             ICON_ENTRY,
+            "resources/profiles/anguilliform.csv",
+            "resources/profiles/paper_default.csv",
         ]
     );
     for (name, _, mode) in &entries {

@@ -365,10 +365,8 @@ fn model_structure(w: &mut W, md: &ModelDescription, vars: &[Variable3]) {
             value_reference_at(md, d.index).to_string(),
         )];
         if let Some(deps) = &d.dependencies {
-            let refs: Vec<String> = deps
-                .iter()
-                .map(|&i| value_reference_at(md, i).to_string())
-                .collect();
+            let knowns = fmi3_knowns(deps.iter().map(|&i| value_reference_at(md, i)));
+            let refs: Vec<String> = knowns.iter().map(u32::to_string).collect();
             attrs.push(("dependencies", refs.join(" ")));
         }
         empty(w, "ContinuousStateDerivative", &attrs);
@@ -392,13 +390,21 @@ fn output_dependencies(vr: u32) -> Option<Vec<u32>> {
         Some(a) => a.element_references.clone(),
         None => vec![vr],
     };
-    let mut deps = std::collections::BTreeSet::new();
+    let mut knowns = Vec::new();
     for e in elements {
-        for known in exchange::output_dependencies(e)? {
-            deps.insert(array_of(known).map_or(known, |a| a.value_reference));
-        }
+        knowns.extend(exchange::output_dependencies(e)?);
     }
-    Some(deps.into_iter().collect())
+    Some(fmi3_knowns(knowns))
+}
+
+/// FMI 2 knowns (value references) as FMI 3 names them: an array's element by
+/// its array (FMI 3 has no variable for the element), each once, in order.
+fn fmi3_knowns(fmi2: impl IntoIterator<Item = u32>) -> Vec<u32> {
+    let set: std::collections::BTreeSet<u32> = fmi2
+        .into_iter()
+        .map(|k| array_of(k).map_or(k, |a| a.value_reference))
+        .collect();
+    set.into_iter().collect()
 }
 
 #[cfg(test)]
@@ -488,8 +494,11 @@ mod tests {
                 .find(|l| l.contains("<Float64") && l.contains(&needle))
                 .expect("a derivative variable");
             assert!(line.contains(&format!(r#"derivative="{state}""#)), "{line}");
-            let mut deps = exchange::derivative_dependencies(i);
-            deps.sort_unstable();
+            let deps = fmi3_knowns(exchange::derivative_dependencies(i));
+            assert!(
+                deps.iter().all(|&k| array_of(k).is_none()),
+                "no array element"
+            );
             let text: Vec<String> = deps.iter().map(u32::to_string).collect();
             let structure = format!(
                 r#"<ContinuousStateDerivative valueReference="{derivative}" dependencies="{}"/>"#,

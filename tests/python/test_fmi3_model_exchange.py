@@ -54,7 +54,7 @@ def test_the_fmi3_description_declares_model_exchange_as_fmpy_reads_it(fmu3_path
     md = read_model_description(fmu3_path)
     assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier
     assert md.modelExchange.needsCompletedIntegratorStep
-    assert md.numberOfContinuousStates == 45
+    assert md.numberOfContinuousStates == 67
     assert md.numberOfEventIndicators == 1
     assert md.eventIndicators[0].variable.name == "event.cycle_sample"
     for unknown in md.derivatives:
@@ -71,10 +71,12 @@ def test_the_fmi3_dependencies_are_the_fmi2_ones(fmu_path, fmu3_path):
     md2, md3 = read_model_description(fmu_path), read_model_description(fmu3_path)
 
     def deps(md):
-        return {u.variable.name: sorted(d.name for d in u.dependencies) for u in md.derivatives}
+        # FMI 3 names an array element (FMI 2's gait.curvature[3]) by its array.
+        return {u.variable.name: sorted({d.name.split("[")[0] for d in u.dependencies})
+                for u in md.derivatives}
 
     assert deps(md3) == deps(md2)
-    assert len(deps(md3)) == 45
+    assert len(deps(md3)) == md2.numberOfContinuousStates == 67
 
 
 @pytest.mark.parametrize("case", CASES)
