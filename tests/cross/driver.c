@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "experiment.h"
 #include "library.h"
 
 typedef void *fmi2Component;
@@ -32,13 +33,6 @@ typedef struct {
     void (*stepFinished)(void *, fmi2Status);
     void *componentEnvironment;
 } fmi2CallbackFunctions;
-
-#define STEPS 2000
-#define STEP_SIZE 0.01
-#define REPORT_EVERY 500
-#define ROLLBACK_AT 1000
-#define ROLLBACK_STEPS 100
-#define MAX_OUTPUTS 256
 
 /* The standard's variadic logger: errors are shown, the rest is counted. */
 static unsigned long messages;
@@ -57,7 +51,6 @@ static void logger(void *env, const char *name, fmi2Status status, const char *c
     }
 }
 
-#define FN(ret, name, ...) static ret (*name)(__VA_ARGS__)
 FN(fmi2Component, fmi2Instantiate, const char *, int, const char *, const char *,
    const fmi2CallbackFunctions *, int, int);
 FN(void, fmi2FreeInstance, fmi2Component);
@@ -83,13 +76,6 @@ static void load_api(void) {
     LOAD(fmi2SerializedFMUstateSize); LOAD(fmi2SerializeFMUstate);
 }
 
-static void expect(fmi2Status got, const char *what, int step) {
-    if (got != 0) {
-        fprintf(stderr, "step %d: %s returned %d\n", step, what, got);
-        exit(1);
-    }
-}
-
 /* One output: its type letter, value reference and name. */
 typedef struct {
     char type;
@@ -98,26 +84,22 @@ typedef struct {
 } Output;
 
 static int parse_output(const char *spec, Output *out) {
-    char *end;
     unsigned long vr;
-    if ((spec[0] != 'R' && spec[0] != 'I' && spec[0] != 'B') || spec[1] != ':') {
+    if (!parse_type_and_vr(spec, "RIB", &out->type, &vr, &out->name)) {
         return 0;
     }
-    vr = strtoul(spec + 2, &end, 10);
-    if (end == spec + 2 || *end != ':' || end[1] == '\0') {
-        return 0;
-    }
-    out->type = spec[0];
     out->vr = (fmi2ValueReference)vr;
-    out->name = end + 1;
     return 1;
 }
 
+static Output outputs[MAX_OUTPUTS];
+static int n_outputs;
+
 /* Every output's value as 64 bits: a Real's IEEE 754 bits, an Integer's or
  * Boolean's value. */
-static void read_outputs(fmi2Component c, const Output *outputs, int n, uint64_t *bits, int step) {
+static size_t read_outputs(void *c, uint64_t *bits, int step) {
     int i;
-    for (i = 0; i < n; i++) {
+    for (i = 0; i < n_outputs; i++) {
         if (outputs[i].type == 'R') {
             double x;
             expect(fmi2GetReal(c, &outputs[i].vr, 1, &x), "fmi2GetReal", step);
@@ -132,77 +114,49 @@ static void read_outputs(fmi2Component c, const Output *outputs, int n, uint64_t
             bits[i] = (uint64_t)(int64_t)v;
         }
     }
+    return (size_t)n_outputs;
 }
 
-static void print_outputs(const Output *outputs, int n, const uint64_t *bits, int step) {
+static void print_outputs(const uint64_t *bits, int step) {
     int i;
-    for (i = 0; i < n; i++) {
-        printf("value %d %s %c %016" PRIx64 "\n", step, outputs[i].name, outputs[i].type, bits[i]);
+    for (i = 0; i < n_outputs; i++) {
+        print_value(step, outputs[i].name, outputs[i].type, bits[i]);
     }
 }
 
-static void do_step(fmi2Component c, int step) {
-    fmi2Status s = fmi2DoStep(c, step * STEP_SIZE, STEP_SIZE, 1);
-    if (s != 0 && s != 1) { /* fmi2Warning: a note from the model, not a failure */
-        expect(s, "fmi2DoStep", step);
-    }
-}
+static void do_step(void *c, int step) { expect_step(fmi2DoStep(c, step * STEP_SIZE, STEP_SIZE, 1), "fmi2DoStep", step); }
 
-/* FNV-1a of the serialised state, so the platforms' blobs can be compared. */
-static void print_serialised_state(fmi2Component c, fmi2FMUstate state, int step) {
-    size_t size = 0, i;
-    uint64_t hash = 1469598103934665603ULL;
+static void *get_state(void *c, int step) {
+    fmi2FMUstate state = NULL;
+    size_t size = 0;
     char *bytes;
+    expect(fmi2GetFMUstate(c, &state), "fmi2GetFMUstate", step);
     expect(fmi2SerializedFMUstateSize(c, state, &size), "fmi2SerializedFMUstateSize", step);
     bytes = malloc(size ? size : 1);
     expect(fmi2SerializeFMUstate(c, state, bytes, size), "fmi2SerializeFMUstate", step);
-    for (i = 0; i < size; i++) {
-        hash = (hash ^ (unsigned char)bytes[i]) * 1099511628211ULL;
-    }
+    print_state_checksum((const unsigned char *)bytes, size, step);
     free(bytes);
-    printf("state %d size %lu fnv1a %016" PRIx64 "\n", step, (unsigned long)size, hash);
+    return state;
 }
 
-/* Get a state, step ahead, set it back, redo: the redone outputs must be the
- * same bits at every step. Leaves the instance ROLLBACK_STEPS steps on. */
-static void rollback(fmi2Component c, const Output *outputs, int n, int from) {
-    static uint64_t first[ROLLBACK_STEPS][MAX_OUTPUTS];
-    uint64_t again[MAX_OUTPUTS];
-    fmi2FMUstate state = NULL;
-    int k, i;
-    expect(fmi2GetFMUstate(c, &state), "fmi2GetFMUstate", from);
-    print_serialised_state(c, state, from);
-    for (k = 0; k < ROLLBACK_STEPS; k++) {
-        do_step(c, from + k);
-        read_outputs(c, outputs, n, first[k], from + k + 1);
-    }
-    expect(fmi2SetFMUstate(c, state), "fmi2SetFMUstate", from);
-    for (k = 0; k < ROLLBACK_STEPS; k++) {
-        do_step(c, from + k);
-        read_outputs(c, outputs, n, again, from + k + 1);
-        for (i = 0; i < n; i++) {
-            if (again[i] != first[k][i]) {
-                fprintf(stderr, "rollback: %s differs after step %d (%016" PRIx64 " then %016" PRIx64 ")\n",
-                        outputs[i].name, from + k + 1, first[k][i], again[i]);
-                exit(1);
-            }
-        }
-    }
-    expect(fmi2FreeFMUstate(c, &state), "fmi2FreeFMUstate", from);
-    printf("rollback %d steps from step %d: bit-identical\n", ROLLBACK_STEPS, from);
+static void set_state(void *c, void *state, int step) { expect(fmi2SetFMUstate(c, state), "fmi2SetFMUstate", step); }
+
+static void free_state(void *c, void *state, int step) {
+    expect(fmi2FreeFMUstate(c, &state), "fmi2FreeFMUstate", step);
 }
+
+static const Driver fmi2 = {read_outputs, print_outputs, do_step, get_state, set_state, free_state};
 
 int main(int argc, char **argv) {
-    static Output outputs[MAX_OUTPUTS];
-    static uint64_t bits[MAX_OUTPUTS];
     fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
     fmi2Component c;
-    int n = argc - 3, i, step;
-    if (argc < 4 || n > MAX_OUTPUTS) {
+    int i;
+    n_outputs = argc - 3;
+    if (argc < 4 || n_outputs > MAX_OUTPUTS) {
         fprintf(stderr, "usage: %s LIBRARY GUID R:VR:NAME|I:VR:NAME|B:VR:NAME ...\n", argv[0]);
         return 2;
     }
-    for (i = 0; i < n; i++) {
+    for (i = 0; i < n_outputs; i++) {
         if (!parse_output(argv[i + 3], &outputs[i])) {
             fprintf(stderr, "bad output %s (want R:VR:NAME, I:VR:NAME or B:VR:NAME)\n", argv[i + 3]);
             return 2;
@@ -220,19 +174,7 @@ int main(int argc, char **argv) {
     expect(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, STEPS * STEP_SIZE), "fmi2SetupExperiment", 0);
     expect(fmi2EnterInitializationMode(c), "fmi2EnterInitializationMode", 0);
     expect(fmi2ExitInitializationMode(c), "fmi2ExitInitializationMode", 0);
-    for (step = 0; step <= STEPS; step++) {
-        if (step % REPORT_EVERY == 0) {
-            read_outputs(c, outputs, n, bits, step);
-            print_outputs(outputs, n, bits, step);
-        }
-        if (step == ROLLBACK_AT) { /* leaves the instance at ROLLBACK_AT + ROLLBACK_STEPS */
-            rollback(c, outputs, n, step);
-            step += ROLLBACK_STEPS;
-        }
-        if (step < STEPS) {
-            do_step(c, step);
-        }
-    }
+    run_experiment(&fmi2, c);
     expect(fmi2Terminate(c), "fmi2Terminate", STEPS);
     fmi2FreeInstance(c);
     printf("done %d steps, %lu log messages\n", STEPS, messages);

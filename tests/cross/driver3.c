@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "experiment.h"
 #include "library.h"
 
 typedef void *fmi3Instance;
@@ -24,14 +25,6 @@ typedef void *fmi3FMUState;
 typedef uint32_t fmi3ValueReference;
 typedef int fmi3Status; /* fmi3OK = 0, fmi3Warning = 1, fmi3Discard = 2, fmi3Error = 3 */
 typedef void (*fmi3LogMessageCallback)(void *, fmi3Status, const char *, const char *);
-
-#define STEPS 2000
-#define STEP_SIZE 0.01
-#define REPORT_EVERY 500
-#define ROLLBACK_AT 1000
-#define ROLLBACK_STEPS 100
-#define MAX_OUTPUTS 256
-#define MAX_VALUES 512
 
 static unsigned long messages;
 static void log_message(void *env, fmi3Status status, const char *category, const char *message) {
@@ -42,7 +35,6 @@ static void log_message(void *env, fmi3Status status, const char *category, cons
     }
 }
 
-#define FN(ret, name, ...) static ret (*name)(__VA_ARGS__)
 FN(fmi3Instance, fmi3InstantiateCoSimulation, const char *, const char *, const char *, bool, bool,
    bool, bool, const fmi3ValueReference *, size_t, void *, fmi3LogMessageCallback, void *);
 FN(void, fmi3FreeInstance, fmi3Instance);
@@ -67,13 +59,6 @@ static void load_api(void) {
     LOAD(fmi3SerializeFMUState);
 }
 
-static void expect(fmi3Status got, const char *what, int step) {
-    if (got != 0) {
-        fprintf(stderr, "step %d: %s returned %d\n", step, what, got);
-        exit(1);
-    }
-}
-
 /* One output: its type letter, value reference, name and number of values. */
 typedef struct {
     char type;
@@ -83,18 +68,13 @@ typedef struct {
 } Output;
 
 static int parse_output(const char *spec, Output *out) {
-    char *end, *count;
+    char *end;
+    const char *name, *count;
     unsigned long vr;
-    const char *name;
     size_t length;
-    if ((spec[0] != 'F' && spec[0] != 'I' && spec[0] != 'B') || spec[1] != ':') {
+    if (!parse_type_and_vr(spec, "FIB", &out->type, &vr, &name)) {
         return 0;
     }
-    vr = strtoul(spec + 2, &end, 10);
-    if (end == spec + 2 || *end != ':' || end[1] == '\0') {
-        return 0;
-    }
-    name = end + 1;
     count = strrchr(name, ':');
     if (!count || count == name) {
         return 0;
@@ -103,7 +83,6 @@ static int parse_output(const char *spec, Output *out) {
     if (length >= sizeof out->name) {
         return 0;
     }
-    out->type = spec[0];
     out->vr = (fmi3ValueReference)vr;
     memcpy(out->name, name, length);
     out->name[length] = '\0';
@@ -111,11 +90,14 @@ static int parse_output(const char *spec, Output *out) {
     return *end == '\0' && out->count >= 1 && (out->type == 'F' || out->count == 1);
 }
 
+static Output outputs[MAX_OUTPUTS];
+static int n_outputs;
+
 /* Every value as 64 bits: a Float64's IEEE 754 bits, an Int32's or Boolean's value. */
-static size_t read_outputs(fmi3Instance c, const Output *outputs, int n, uint64_t *bits, int step) {
+static size_t read_outputs(void *c, uint64_t *bits, int step) {
     size_t k = 0, j;
     int i;
-    for (i = 0; i < n; i++) {
+    for (i = 0; i < n_outputs; i++) {
         if (outputs[i].type == 'F') {
             double x[MAX_VALUES];
             expect(fmi3GetFloat64(c, &outputs[i].vr, 1, x, outputs[i].count), "fmi3GetFloat64", step);
@@ -136,84 +118,61 @@ static size_t read_outputs(fmi3Instance c, const Output *outputs, int n, uint64_
 }
 
 /* driver.c's lines: Float64 as R, an array element as NAME[i] (1-based). */
-static void print_outputs(const Output *outputs, int n, const uint64_t *bits, int step) {
+static void print_outputs(const uint64_t *bits, int step) {
     size_t k = 0, j;
     int i;
-    for (i = 0; i < n; i++) {
+    for (i = 0; i < n_outputs; i++) {
         char kind = outputs[i].type == 'F' ? 'R' : outputs[i].type;
         for (j = 0; j < outputs[i].count; j++, k++) {
             if (outputs[i].count == 1) {
-                printf("value %d %s %c %016" PRIx64 "\n", step, outputs[i].name, kind, bits[k]);
+                print_value(step, outputs[i].name, kind, bits[k]);
             } else {
-                printf("value %d %s[%lu] %c %016" PRIx64 "\n", step, outputs[i].name,
-                       (unsigned long)(j + 1), kind, bits[k]);
+                char element[sizeof outputs[i].name + 24];
+                sprintf(element, "%s[%lu]", outputs[i].name, (unsigned long)(j + 1));
+                print_value(step, element, kind, bits[k]);
             }
         }
     }
 }
 
-static void do_step(fmi3Instance c, int step) {
+static void do_step(void *c, int step) {
     bool event, terminate, early;
     double last;
-    fmi3Status s = fmi3DoStep(c, step * STEP_SIZE, STEP_SIZE, true, &event, &terminate, &early, &last);
-    if (s != 0 && s != 1) { /* fmi3Warning: a note from the model, not a failure */
-        expect(s, "fmi3DoStep", step);
-    }
+    expect_step(fmi3DoStep(c, step * STEP_SIZE, STEP_SIZE, true, &event, &terminate, &early, &last),
+                "fmi3DoStep", step);
 }
 
-static void print_serialised_state(fmi3Instance c, fmi3FMUState state, int step) {
-    size_t size = 0, i;
-    uint64_t hash = 1469598103934665603ULL;
+static void *get_state(void *c, int step) {
+    fmi3FMUState state = NULL;
+    size_t size = 0;
     uint8_t *bytes;
+    expect(fmi3GetFMUState(c, &state), "fmi3GetFMUState", step);
     expect(fmi3SerializedFMUStateSize(c, state, &size), "fmi3SerializedFMUStateSize", step);
     bytes = malloc(size ? size : 1);
     expect(fmi3SerializeFMUState(c, state, bytes, size), "fmi3SerializeFMUState", step);
-    for (i = 0; i < size; i++) {
-        hash = (hash ^ bytes[i]) * 1099511628211ULL;
-    }
+    print_state_checksum(bytes, size, step);
     free(bytes);
-    printf("state %d size %lu fnv1a %016" PRIx64 "\n", step, (unsigned long)size, hash);
+    return state;
 }
 
-static void rollback(fmi3Instance c, const Output *outputs, int n, int from) {
-    static uint64_t first[ROLLBACK_STEPS][MAX_VALUES];
-    uint64_t again[MAX_VALUES];
-    fmi3FMUState state = NULL;
-    size_t i, count = 0;
-    int k;
-    expect(fmi3GetFMUState(c, &state), "fmi3GetFMUState", from);
-    print_serialised_state(c, state, from);
-    for (k = 0; k < ROLLBACK_STEPS; k++) {
-        do_step(c, from + k);
-        count = read_outputs(c, outputs, n, first[k], from + k + 1);
-    }
-    expect(fmi3SetFMUState(c, state), "fmi3SetFMUState", from);
-    for (k = 0; k < ROLLBACK_STEPS; k++) {
-        do_step(c, from + k);
-        read_outputs(c, outputs, n, again, from + k + 1);
-        for (i = 0; i < count; i++) {
-            if (again[i] != first[k][i]) {
-                fprintf(stderr, "rollback: value %lu differs after step %d\n", (unsigned long)i,
-                        from + k + 1);
-                exit(1);
-            }
-        }
-    }
-    expect(fmi3FreeFMUState(c, &state), "fmi3FreeFMUState", from);
-    printf("rollback %d steps from step %d: bit-identical\n", ROLLBACK_STEPS, from);
+static void set_state(void *c, void *state, int step) { expect(fmi3SetFMUState(c, state), "fmi3SetFMUState", step); }
+
+static void free_state(void *c, void *state, int step) {
+    expect(fmi3FreeFMUState(c, &state), "fmi3FreeFMUState", step);
 }
+
+static const Driver fmi3 = {read_outputs, print_outputs, do_step, get_state, set_state, free_state};
 
 int main(int argc, char **argv) {
-    static Output outputs[MAX_OUTPUTS];
-    static uint64_t bits[MAX_VALUES];
     fmi3Instance c;
     size_t values = 0;
-    int n = argc - 3, i, step;
-    if (argc < 4 || n > MAX_OUTPUTS) {
+    int i;
+    n_outputs = argc - 3;
+    if (argc < 4 || n_outputs > MAX_OUTPUTS) {
         fprintf(stderr, "usage: %s LIBRARY TOKEN F:VR:NAME:COUNT|I:VR:NAME:1|B:VR:NAME:1 ...\n", argv[0]);
         return 2;
     }
-    for (i = 0; i < n; i++) {
+    for (i = 0; i < n_outputs; i++) {
         if (!parse_output(argv[i + 3], &outputs[i])) {
             fprintf(stderr, "bad output %s (want F:VR:NAME:COUNT, I:VR:NAME:1 or B:VR:NAME:1)\n", argv[i + 3]);
             return 2;
@@ -237,19 +196,7 @@ int main(int argc, char **argv) {
     expect(fmi3EnterInitializationMode(c, false, 0.0, 0.0, true, STEPS * STEP_SIZE),
            "fmi3EnterInitializationMode", 0);
     expect(fmi3ExitInitializationMode(c), "fmi3ExitInitializationMode", 0);
-    for (step = 0; step <= STEPS; step++) {
-        if (step % REPORT_EVERY == 0) {
-            read_outputs(c, outputs, n, bits, step);
-            print_outputs(outputs, n, bits, step);
-        }
-        if (step == ROLLBACK_AT) {
-            rollback(c, outputs, n, step);
-            step += ROLLBACK_STEPS;
-        }
-        if (step < STEPS) {
-            do_step(c, step);
-        }
-    }
+    run_experiment(&fmi3, c);
     expect(fmi3Terminate(c), "fmi3Terminate", STEPS);
     fmi3FreeInstance(c);
     printf("done %d steps, %lu log messages\n", STEPS, messages);

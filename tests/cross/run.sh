@@ -25,10 +25,11 @@ tools="${EELSWIMMER_TOOLS:-$HOME/.cache/eelswimmer-tools}"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# The libraries, the GUID and the outputs (type:vr:name) from the archive.
-python3 - "$fmu" "$work" <<'PY'
+# An archive's libraries (as DIR/PLATFORM-LIBRARY), its platforms (DIR/platforms,
+# in the archive's order) and its modelDescription.xml (DIR/modelDescription.xml).
+unpack_archive() {
+    python3 - "$1" "$2" <<'PY'
 import sys, zipfile
-import xml.etree.ElementTree as ET
 fmu, work = sys.argv[1], sys.argv[2]
 with zipfile.ZipFile(fmu) as z:
     names = z.namelist()
@@ -37,9 +38,20 @@ with zipfile.ZipFile(fmu) as z:
             platform, library = name.split("/")[1:3]
             with open(f"{work}/{platform}-{library}", "wb") as out:
                 out.write(z.read(name))
-    root = ET.fromstring(z.read("modelDescription.xml"))
+    with open(f"{work}/modelDescription.xml", "wb") as out:
+        out.write(z.read("modelDescription.xml"))
 with open(f"{work}/platforms", "w") as out:
     out.write(" ".join(n.split("/")[1] for n in names if n.startswith("binaries/")) + "\n")
+PY
+}
+
+# The libraries, the GUID and the outputs (type:vr:name) from the archive.
+unpack_archive "$fmu" "$work"
+python3 - "$work" <<'PY'
+import sys
+import xml.etree.ElementTree as ET
+work = sys.argv[1]
+root = ET.parse(f"{work}/modelDescription.xml").getroot()
 open(f"{work}/guid", "w").write(root.get("guid"))
 kinds = {"Real": "R", "Integer": "I", "Boolean": "B"}
 with open(f"{work}/outputs", "w") as out:
@@ -133,20 +145,12 @@ python3 tests/cross/compare.py "$work/linux64.txt" "$work/win64.txt" "$work/aarc
 
 # The FMI 3 archive: its libraries (by folder), token and outputs (type:vr:name:count).
 mkdir -p "$work/fmi3"
-python3 - "$fmu3" "$work/fmi3" <<'PY'
-import sys, zipfile
+unpack_archive "$fmu3" "$work/fmi3"
+python3 - "$work/fmi3" <<'PY'
+import sys
 import xml.etree.ElementTree as ET
-fmu, work = sys.argv[1], sys.argv[2]
-with zipfile.ZipFile(fmu) as z:
-    names = z.namelist()
-    for name in names:
-        if name.startswith("binaries/"):
-            platform, library = name.split("/")[1:3]
-            with open(f"{work}/{platform}-{library}", "wb") as out:
-                out.write(z.read(name))
-    root = ET.fromstring(z.read("modelDescription.xml"))
-with open(f"{work}/platforms", "w") as out:
-    out.write(" ".join(n.split("/")[1] for n in names if n.startswith("binaries/")) + "\n")
+work = sys.argv[1]
+root = ET.parse(f"{work}/modelDescription.xml").getroot()
 open(f"{work}/token", "w").write(root.get("instantiationToken"))
 kinds = {"Float64": "F", "Int32": "I", "Boolean": "B"}
 with open(f"{work}/outputs", "w") as out:
