@@ -127,11 +127,26 @@ pub unsafe fn get_fmu_state<M: Model>(
     names: StateNames,
     state: *mut *mut c_void,
 ) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe { fill_state_slot(inst, names, state, Instance::get_fmu_state) }
+}
+
+/// Fills the importer's FMU-state slot with the handle `make` answers, given
+/// the handle the slot holds (`None` for a NULL one: a new state is wanted).
+///
+/// # Safety
+/// A non-NULL `state` is valid for reads and writes.
+unsafe fn fill_state_slot<M: Model>(
+    inst: &mut Instance<M>,
+    names: StateNames,
+    state: *mut *mut c_void,
+    make: impl FnOnce(&mut Instance<M>, Option<Handle>) -> Result<Handle, Status>,
+) -> Status {
     // SAFETY: a non-NULL `state` is valid for reads and writes (contract).
     let Some(slot) = (unsafe { state.as_mut() }) else {
         return null_argument(inst, names.state);
     };
-    match inst.get_fmu_state(handle(*slot)) {
+    match make(inst, handle(*slot)) {
         Ok(h) => {
             *slot = pointer(h);
             Status::Ok
@@ -250,16 +265,11 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     let Some(input) = (unsafe { slice(bytes, size) }) else {
         return null_argument(inst, "serializedState");
     };
-    // SAFETY: a non-NULL `state` is valid for reads and writes (contract).
-    let Some(slot) = (unsafe { state.as_mut() }) else {
-        return null_argument(inst, names.state);
-    };
-    match inst.deserialize_fmu_state(input, handle(*slot)) {
-        Ok(h) => {
-            *slot = pointer(h);
-            Status::Ok
-        }
-        Err(status) => status,
+    // SAFETY: forwarded contract.
+    unsafe {
+        fill_state_slot(inst, names, state, |inst, existing| {
+            inst.deserialize_fmu_state(input, existing)
+        })
     }
 }
 

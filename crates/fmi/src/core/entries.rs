@@ -74,6 +74,20 @@ unsafe fn guarded_me<M: Model>(
     unsafe { calls::guarded_model_exchange(function.name(), function.allowed(), instance, body) }
 }
 
+/// [`guarded`], with the version's names for FMU-state messages.
+///
+/// # Safety
+/// Module contract.
+unsafe fn guarded_state<M: Model>(
+    function: impl Entry,
+    instance: *mut c_void,
+    body: impl FnOnce(&mut Instance<M>, StateNames) -> Status,
+) -> Status {
+    let names = function.state_names();
+    // SAFETY: forwarded contract.
+    unsafe { guarded::<M>(function, instance, |inst| body(inst, names)) }
+}
+
 // ---------------------------------------------------------------------------
 // Lifetime
 // ---------------------------------------------------------------------------
@@ -127,10 +141,9 @@ pub unsafe fn get_fmu_state<M: Model>(
     instance: *mut c_void,
     state: *mut *mut c_void,
 ) -> Status {
-    let names = function.state_names();
     // SAFETY: module contract.
     unsafe {
-        guarded::<M>(function, instance, |inst| {
+        guarded_state::<M>(function, instance, |inst, names| {
             calls::get_fmu_state(inst, names, state)
         })
     }
@@ -143,10 +156,9 @@ pub unsafe fn set_fmu_state<M: Model>(
     instance: *mut c_void,
     state: *mut c_void,
 ) -> Status {
-    let names = function.state_names();
     // SAFETY: module contract.
     unsafe {
-        guarded::<M>(function, instance, |inst| {
+        guarded_state::<M>(function, instance, |inst, names| {
             calls::set_fmu_state(inst, names, state)
         })
     }
@@ -159,10 +171,9 @@ pub unsafe fn free_fmu_state<M: Model>(
     instance: *mut c_void,
     state: *mut *mut c_void,
 ) -> Status {
-    let names = function.state_names();
     // SAFETY: module contract.
     unsafe {
-        guarded::<M>(function, instance, |inst| {
+        guarded_state::<M>(function, instance, |inst, names| {
             calls::free_fmu_state(inst, names, state)
         })
     }
@@ -176,10 +187,9 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     state: *mut c_void,
     size: *mut usize,
 ) -> Status {
-    let names = function.state_names();
     // SAFETY: module contract.
     unsafe {
-        guarded::<M>(function, instance, |inst| {
+        guarded_state::<M>(function, instance, |inst, names| {
             calls::serialized_fmu_state_size(inst, names, state, size)
         })
     }
@@ -194,10 +204,9 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut impl Byte,
     size: usize,
 ) -> Status {
-    let names = function.state_names();
     // SAFETY: module contract; a Byte is one byte (u8 or C char).
     unsafe {
-        guarded::<M>(function, instance, |inst| {
+        guarded_state::<M>(function, instance, |inst, names| {
             calls::serialize_fmu_state(inst, names, state, bytes.cast::<u8>(), size)
         })
     }
@@ -213,10 +222,9 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: usize,
     state: *mut *mut c_void,
 ) -> Status {
-    let names = function.state_names();
     // SAFETY: module contract; a Byte is one byte (u8 or C char).
     unsafe {
-        guarded::<M>(function, instance, |inst| {
+        guarded_state::<M>(function, instance, |inst, names| {
             calls::deserialize_fmu_state(inst, names, bytes.cast::<u8>(), size, state)
         })
     }

@@ -56,6 +56,15 @@ crate::fmi3_function_table!(emit_calling_sequence);
 mod tests {
     use super::*;
 
+    /// The states in which the calling sequence allows `f`, in `State::ALL`'s order.
+    fn allowed(f: Function) -> Vec<State> {
+        State::ALL
+            .iter()
+            .copied()
+            .filter(|s| f.allowed_in(*s))
+            .collect()
+    }
+
     #[test]
     fn table_rows_are_in_function_order_and_named_after_it() {
         // fmi3Functions.h: 75 functions, 71 of them on an instance.
@@ -68,13 +77,6 @@ mod tests {
 
     #[test]
     fn the_co_simulation_state_machine() {
-        let allowed = |f: Function| -> Vec<State> {
-            State::ALL
-                .iter()
-                .copied()
-                .filter(|s| f.allowed_in(*s))
-                .collect()
-        };
         assert_eq!(allowed(Function::DoStep), [StepComplete]);
         assert_eq!(allowed(Function::EnterInitializationMode), [Instantiated]);
         assert_eq!(
@@ -94,13 +96,6 @@ mod tests {
 
     #[test]
     fn the_model_exchange_state_machine() {
-        let allowed = |f: Function| -> Vec<State> {
-            State::ALL
-                .iter()
-                .copied()
-                .filter(|s| f.allowed_in(*s))
-                .collect()
-        };
         assert_eq!(allowed(Function::EnterContinuousTimeMode), [EventMode]);
         assert_eq!(allowed(Function::UpdateDiscreteStates), [EventMode]);
         assert_eq!(
