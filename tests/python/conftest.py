@@ -22,6 +22,15 @@ def fmu_path() -> str:
 
 
 @pytest.fixture(scope="session")
+def fmu3_path() -> str:
+    """target/fmu/fmi3/EelSwimmer.fmu (or $EELSWIMMER_FMU3), the FMI 3.0 archive."""
+    path = Path(os.environ.get("EELSWIMMER_FMU3", _target_dir() / "fmu" / "fmi3" / "EelSwimmer.fmu"))
+    if not path.is_file():
+        pytest.fail(f"{path} not found: run `cargo run --release -p fmu-build` first")
+    return str(path)
+
+
+@pytest.fixture(scope="session")
 def eel_binary() -> Path:
     """The release `eel` binary. Built by the same command scripts/test.sh runs before
     pytest (a no-op then): building `-p eel` alone would resolve features differently

@@ -11,18 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import _target_dir
-
 ROOT = Path(__file__).resolve().parents[2]
 ARRAYS = {"torque.bending": 500, "torque.pitch_bending": 501, "torque.torsion": 502}
-
-
-@pytest.fixture(scope="module")
-def fmu3_path() -> str:
-    path = Path(os.environ.get("EELSWIMMER_FMU3", _target_dir() / "fmu" / "fmi3" / "EelSwimmer.fmu"))
-    if not path.is_file():
-        pytest.fail(f"{path} not found: run `cargo run --release -p fmu-build` first")
-    return str(path)
 
 
 @pytest.fixture(scope="module")

@@ -2,20 +2,15 @@
 $EELSWIMMER_FMU3) driven by fmpy's own solvers (CVode and forward Euler), against the
 FMI 3 archive's co-simulation and the FMI 2 archive's model exchange, on the paper's
 gait and a 3-D gait; the FMI 3 ModelExchange part as fmpy reads it."""
-import os
 import zipfile
-from pathlib import Path
 from xml.etree import ElementTree
 
 import numpy as np
 import pytest
-from fmpy import read_model_description, simulate_fmu
+from fmpy import read_model_description
 
-from conftest import _target_dir
+from exchange_helpers import CONTINUOUS, DISCRETE, largest_difference, run
 
-STOP = 2.0
-CONTINUOUS = ["head.x", "head.y", "head.z", "head.heading", "head.pitch", "energy.fluid"]
-DISCRETE = ["cycle.count", "cycle.mean_speed", "cycle.efficiency"]
 CASES = {
     "paper": {},
     "3d": {"gait.pitch_amplitude": 0.02, "gait.dive_curvature": 0.3},
@@ -23,27 +18,8 @@ CASES = {
 
 
 @pytest.fixture(scope="module")
-def fmu3_path() -> str:
-    path = Path(os.environ.get("EELSWIMMER_FMU3", _target_dir() / "fmu" / "fmi3" / "EelSwimmer.fmu"))
-    if not path.is_file():
-        pytest.fail(f"{path} not found: run `cargo run --release -p fmu-build` first")
-    return str(path)
-
-
-def _run(path, fmi_type, start_values, **options):
-    return simulate_fmu(path, fmi_type=fmi_type, stop_time=STOP, start_values=start_values,
-                        output=CONTINUOUS + DISCRETE, **options)
-
-
-def _worst(reference, result, name):
-    """Largest difference over the reference's output times (ME also records events)."""
-    resampled = np.interp(reference["time"], result["time"], result[name])
-    return float(np.max(np.abs(reference[name] - resampled)))
-
-
-@pytest.fixture(scope="module")
 def co_simulation3(fmu3_path):
-    return {case: _run(fmu3_path, "CoSimulation", sv, output_interval=0.01)
+    return {case: run(fmu3_path, "CoSimulation", sv, output_interval=0.01)
             for case, sv in CASES.items()}
 
 
@@ -81,14 +57,14 @@ def test_the_fmi3_dependencies_are_the_fmi2_ones(fmu_path, fmu3_path):
 def test_cvode_agrees_with_co_simulation_and_with_fmi2_model_exchange(fmu_path, fmu3_path,
                                                                       co_simulation3, case):
     cs = co_simulation3[case]
-    me3 = _run(fmu3_path, "ModelExchange", CASES[case], solver="CVode", relative_tolerance=1e-8,
+    me3 = run(fmu3_path, "ModelExchange", CASES[case], solver="CVode", relative_tolerance=1e-8,
                output_interval=0.01)
-    me2 = _run(fmu_path, "ModelExchange", CASES[case], solver="CVode", relative_tolerance=1e-8,
+    me2 = run(fmu_path, "ModelExchange", CASES[case], solver="CVode", relative_tolerance=1e-8,
                output_interval=0.01)
     # CVode at 1e-8 against the co-simulation's own integrator (about 1e-6 relative):
     # the FMI 2 ME test's bound.
     for name in CONTINUOUS:
-        assert _worst(cs, me3, name) <= 1e-5, name
+        assert largest_difference(cs, me3, name) <= 1e-5, name
     # Same solver, same right-hand side and event indicator through either version.
     assert np.array_equal(me3["time"], me2["time"])
     for name in CONTINUOUS + DISCRETE:
@@ -102,10 +78,10 @@ def test_cvode_agrees_with_co_simulation_and_with_fmi2_model_exchange(fmu_path, 
 def test_forward_euler_agrees_with_co_simulation_to_first_order(fmu_path, fmu3_path,
                                                                 co_simulation3, case):
     cs = co_simulation3[case]
-    me3 = _run(fmu3_path, "ModelExchange", CASES[case], solver="Euler", step_size=1e-4,
+    me3 = run(fmu3_path, "ModelExchange", CASES[case], solver="Euler", step_size=1e-4,
                output_interval=1e-4)
     # First order, the FMI 2 ME test's bound (10 times its measured worst).
     for name in CONTINUOUS:
-        assert _worst(cs, me3, name) <= 2.5e-3, name
+        assert largest_difference(cs, me3, name) <= 2.5e-3, name
     assert me3["cycle.count"][-1] == cs["cycle.count"][-1]
     assert me3["cycle.mean_speed"][-1] == pytest.approx(cs["cycle.mean_speed"][-1], rel=1e-2)

@@ -3,12 +3,11 @@ forward Euler) against the co-simulation FMU, on the paper's gait, a turn and
 a 3-D gait; the modelDescription's ModelExchange part as fmpy reads it."""
 import numpy as np
 import pytest
-from fmpy import read_model_description, simulate_fmu
+from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-STOP = 2.0
-CONTINUOUS = ["head.x", "head.y", "head.z", "head.heading", "head.pitch", "energy.fluid"]
-DISCRETE = ["cycle.count", "cycle.mean_speed", "cycle.efficiency"]
+from exchange_helpers import CONTINUOUS, DISCRETE, largest_difference, run
+
 CASES = {
     "paper": {},
     "turn": {"gait.turn_curvature": 0.5},
@@ -16,20 +15,9 @@ CASES = {
 }
 
 
-def _run(fmu_path, fmi_type, start_values, **options):
-    return simulate_fmu(fmu_path, fmi_type=fmi_type, stop_time=STOP, start_values=start_values,
-                        output=CONTINUOUS + DISCRETE, **options)
-
-
-def _worst(reference, result, name):
-    """Largest difference over the reference's output times (ME also records events)."""
-    resampled = np.interp(reference["time"], result["time"], result[name])
-    return float(np.max(np.abs(reference[name] - resampled)))
-
-
 @pytest.fixture(scope="module")
 def co_simulation(fmu_path):
-    return {case: _run(fmu_path, "CoSimulation", sv, output_interval=0.01) for case, sv in CASES.items()}
+    return {case: run(fmu_path, "CoSimulation", sv, output_interval=0.01) for case, sv in CASES.items()}
 
 
 def test_the_model_description_declares_model_exchange_as_fmpy_reads_it(fmu_path):
@@ -48,12 +36,12 @@ def test_the_model_description_declares_model_exchange_as_fmpy_reads_it(fmu_path
 @pytest.mark.parametrize("case", CASES)
 def test_cvode_agrees_with_co_simulation(fmu_path, co_simulation, case):
     cs = co_simulation[case]
-    me = _run(fmu_path, "ModelExchange", CASES[case], solver="CVode", relative_tolerance=1e-8,
+    me = run(fmu_path, "ModelExchange", CASES[case], solver="CVode", relative_tolerance=1e-8,
               output_interval=0.01)
     # Both integrate to about 1e-6 relative (the co-simulation's own tolerance); measured
     # differences are below 1.3e-6 over 2 s.
     for name in CONTINUOUS:
-        assert _worst(cs, me, name) <= 1e-5, name
+        assert largest_difference(cs, me, name) <= 1e-5, name
     # The cycle samples are events located by CVode: the same cycles, the same metrics.
     assert me["cycle.count"][-1] == cs["cycle.count"][-1] == 2
     for name in DISCRETE[1:]:
@@ -64,11 +52,11 @@ def test_cvode_agrees_with_co_simulation(fmu_path, co_simulation, case):
 def test_forward_euler_agrees_with_co_simulation_to_first_order(fmu_path, co_simulation, case):
     cs = co_simulation[case]
     # fmpy's Euler takes one step per output interval: 1e-4 s, 20000 steps.
-    me = _run(fmu_path, "ModelExchange", CASES[case], solver="Euler", step_size=1e-4,
+    me = run(fmu_path, "ModelExchange", CASES[case], solver="Euler", step_size=1e-4,
               output_interval=1e-4)
     # First order: measured differences up to 2.5e-4 (energy), 10 times that is the bound.
     for name in CONTINUOUS:
-        assert _worst(cs, me, name) <= 2.5e-3, name
+        assert largest_difference(cs, me, name) <= 2.5e-3, name
     assert me["cycle.count"][-1] == cs["cycle.count"][-1]
     assert me["cycle.mean_speed"][-1] == pytest.approx(cs["cycle.mean_speed"][-1], rel=1e-2)
 
