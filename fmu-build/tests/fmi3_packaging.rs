@@ -2,22 +2,17 @@
 //! the FMI 2.0 archive under FMI 3's platform folders, and its documentation
 //! page listing exactly those (packaging only: the other platforms' libraries
 //! here are stand-in bytes; tests/cross/run.sh runs the real ones).
+mod common;
+
+use common::{assert_modes, pinned_library as library, profile_entry_names};
 use fmu_build::archive::{listing, read_entry};
 use fmu_build::fmi3::{DOC_ENTRY, ENTRIES, ICON_ENTRY, SO_ENTRY, XML_ENTRY, fmu3_bytes};
-use fmu_build::targets::{Library, Linkage, Platform};
+use fmu_build::targets::{Library, Platform};
 use model_description::model_description3_xml;
 
 fn shared_library() -> Vec<u8> {
     let path = fmu_build::cdylib::build_release_cdylib().expect("release build of the library");
     std::fs::read(path).expect("built library is readable")
-}
-
-fn library(platform: Platform, bytes: Vec<u8>) -> Library {
-    Library {
-        platform,
-        linkage: Linkage::Pinned,
-        bytes,
-    }
 }
 
 #[test]
@@ -32,18 +27,11 @@ fn the_fmi3_archive_is_reproducible_and_laid_out_for_fmi3() {
     );
     let entries = listing(&fmu).unwrap();
     let names: Vec<&str> = entries.iter().map(|(n, _, _)| n.as_str()).collect();
-    let profiles: Vec<String> = fmu_build::profiles::entries()
-        .unwrap()
-        .into_iter()
-        .map(|(n, _)| n)
-        .collect();
+    let profiles = profile_entry_names();
     let mut expected: Vec<&str> = ENTRIES.to_vec();
     expected.extend(profiles.iter().map(String::as_str));
     assert_eq!(names, expected);
-    for (name, _, mode) in &entries {
-        let expected = if name == SO_ENTRY { 0o755 } else { 0o644 };
-        assert_eq!(mode.map(|m| m & 0o777), Some(expected), "{name}");
-    }
+    assert_modes(&entries, |name| name == SO_ENTRY);
     assert_eq!(read_entry(&fmu, SO_ENTRY).unwrap(), so);
     assert_eq!(
         read_entry(&fmu, XML_ENTRY).unwrap(),
@@ -82,14 +70,7 @@ fn every_platform_goes_to_its_fmi3_folder_after_linux64_and_the_page_lists_exact
             ICON_ENTRY,
         ]
     );
-    for (name, _, mode) in &entries {
-        let expected = if name.starts_with("binaries/") {
-            0o755
-        } else {
-            0o644
-        };
-        assert_eq!(mode.map(|m| m & 0o777), Some(expected), "{name}");
-    }
+    assert_modes(&entries, |name| name.starts_with("binaries/"));
     // Each library is the one built for its platform (the universal macOS one twice).
     assert_eq!(
         read_entry(&fmu, "binaries/x86_64-windows/EelSwimmer.dll").unwrap(),

@@ -2,6 +2,10 @@
 //! a modelDescription.xml that reads back equal to the variable table.
 use std::sync::OnceLock;
 
+mod common;
+
+use common::profile_entry_names;
+
 use eelswimmer::fmu::variables;
 use fmu_build::archive::{DOC_ENTRY, ENTRIES, SO_ENTRY, XML_ENTRY, listing, read_entry};
 use fmu_build::evidence::{
@@ -53,11 +57,7 @@ fn archive_holds_the_entries_then_the_icon_the_profiles_and_the_evidence_deflate
         .chain([EVIDENCE_DOC.to_owned()])
         .collect();
     evidence.sort();
-    let profiles: Vec<String> = fmu_build::profiles::entries()
-        .unwrap()
-        .into_iter()
-        .map(|(n, _)| n)
-        .collect();
+    let profiles = profile_entry_names();
     let mut expected: Vec<&str> = ENTRIES.to_vec();
     expected.push(icon::ENTRY);
     expected.extend(profiles.iter().map(String::as_str));

@@ -3,8 +3,11 @@
 //! other platforms' libraries here are stand-in bytes, tests/cross/run.sh runs the
 //! real ones; linux64's is the real one, since packaging runs it to record the
 //! reference results).
+mod common;
+
+use common::{assert_modes, pinned_library};
 use fmu_build::archive::{DOC_ENTRY, XML_ENTRY, listing, read_entry};
-use fmu_build::targets::{Library, Linkage, Platform};
+use fmu_build::targets::{Library, Platform};
 
 fn library(platform: Platform) -> Library {
     let bytes = if platform == Platform::Linux64 {
@@ -12,11 +15,7 @@ fn library(platform: Platform) -> Library {
     } else {
         format!("library for {}", platform.name()).into_bytes()
     };
-    Library {
-        platform,
-        linkage: Linkage::Pinned,
-        bytes,
-    }
+    pinned_library(platform, bytes)
 }
 
 /// The host's release build of the library, built once for all tests.
@@ -58,14 +57,7 @@ fn every_library_goes_to_its_platform_folder_after_linux64_with_mode_0755() {
         ]
     );
     assert!(names[6..].iter().all(|n| !n.starts_with("binaries/")));
-    for (name, _, mode) in &entries {
-        let expected = if name.starts_with("binaries/") {
-            0o755
-        } else {
-            0o644
-        };
-        assert_eq!(mode.map(|m| m & 0o777), Some(expected), "{name}");
-    }
+    assert_modes(&entries, |name| name.starts_with("binaries/"));
     for p in Platform::ALL {
         assert_eq!(read_entry(&fmu, &p.entry()).unwrap(), library(p).bytes);
     }
