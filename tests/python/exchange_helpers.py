@@ -20,3 +20,8 @@ def largest_difference(reference, result, name):
     """Largest difference over the reference's output times (ME also records events)."""
     resampled = np.interp(reference["time"], result["time"], result[name])
     return float(np.max(np.abs(reference[name] - resampled)))
+
+
+def co_simulation_runs(path, cases):
+    """The reference: each case (name -> start values) through co-simulation, output every 0.01 s."""
+    return {case: run(path, "CoSimulation", sv, output_interval=0.01) for case, sv in cases.items()}

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
-from exchange_helpers import CONTINUOUS, DISCRETE, largest_difference, run
+from exchange_helpers import CONTINUOUS, DISCRETE, co_simulation_runs, largest_difference, run
 
 CASES = {
     "paper": {},
@@ -19,8 +19,7 @@ CASES = {
 
 @pytest.fixture(scope="module")
 def co_simulation3(fmu3_path):
-    return {case: run(fmu3_path, "CoSimulation", sv, output_interval=0.01)
-            for case, sv in CASES.items()}
+    return co_simulation_runs(fmu3_path, CASES)
 
 
 def test_the_fmi3_description_declares_model_exchange_as_fmpy_reads_it(fmu3_path):

@@ -6,7 +6,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from exchange_helpers import CONTINUOUS, DISCRETE, largest_difference, run
+from exchange_helpers import CONTINUOUS, DISCRETE, co_simulation_runs, largest_difference, run
 
 CASES = {
     "paper": {},
@@ -17,7 +17,7 @@ CASES = {
 
 @pytest.fixture(scope="module")
 def co_simulation(fmu_path):
-    return {case: run(fmu_path, "CoSimulation", sv, output_interval=0.01) for case, sv in CASES.items()}
+    return co_simulation_runs(fmu_path, CASES)
 
 
 def test_the_model_description_declares_model_exchange_as_fmpy_reads_it(fmu_path):
