@@ -41,11 +41,19 @@ pub unsafe fn guarded<M: Model>(
     body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> Status {
     // SAFETY: forwarded contract.
-    unsafe {
-        boundary::guarded::<M>(instance, |inst| match inst.enter(name, allowed) {
-            Ok(()) => body(inst),
-            Err(status) => status,
-        })
+    unsafe { boundary::guarded::<M>(instance, |inst| entered(inst, name, allowed, body)) }
+}
+
+/// The body, if the calling sequence lets the function `name` in (`allowed`).
+fn entered<M: Model>(
+    inst: &mut Instance<M>,
+    name: &'static str,
+    allowed: Mask,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
+) -> Status {
+    match inst.enter(name, allowed) {
+        Ok(()) => body(inst),
+        Err(status) => status,
     }
 }
 
@@ -65,15 +73,11 @@ pub unsafe fn guarded_model_exchange<M: Model>(
     unsafe {
         boundary::guarded::<M>(instance, |inst| {
             if !inst.is_model_exchange() {
-                return match inst.enter(name, ALIVE) {
-                    Ok(()) => inst.unsupported("model exchange; this instance is co-simulation"),
-                    Err(status) => status,
-                };
+                return entered(inst, name, ALIVE, |inst| {
+                    inst.unsupported("model exchange; this instance is co-simulation")
+                });
             }
-            match inst.enter(name, allowed) {
-                Ok(()) => body(inst),
-                Err(status) => status,
-            }
+            entered(inst, name, allowed, body)
         })
     }
 }
