@@ -41,11 +41,19 @@ pub unsafe fn guarded<M: Model>(
     body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> Status {
     // SAFETY: forwarded contract.
-    unsafe {
-        boundary::guarded::<M>(instance, |inst| match inst.enter(name, allowed) {
-            Ok(()) => body(inst),
-            Err(status) => status,
-        })
+    unsafe { boundary::guarded::<M>(instance, |inst| entered(inst, name, allowed, body)) }
+}
+
+/// The body, if the calling sequence lets the function `name` in (`allowed`).
+fn entered<M: Model>(
+    inst: &mut Instance<M>,
+    name: &'static str,
+    allowed: Mask,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
+) -> Status {
+    match inst.enter(name, allowed) {
+        Ok(()) => body(inst),
+        Err(status) => status,
     }
 }
 
@@ -65,15 +73,11 @@ pub unsafe fn guarded_model_exchange<M: Model>(
     unsafe {
         boundary::guarded::<M>(instance, |inst| {
             if !inst.is_model_exchange() {
-                return match inst.enter(name, ALIVE) {
-                    Ok(()) => inst.unsupported("model exchange; this instance is co-simulation"),
-                    Err(status) => status,
-                };
+                return entered(inst, name, ALIVE, |inst| {
+                    inst.unsupported("model exchange; this instance is co-simulation")
+                });
             }
-            match inst.enter(name, allowed) {
-                Ok(()) => body(inst),
-                Err(status) => status,
-            }
+            entered(inst, name, allowed, body)
         })
     }
 }
@@ -127,11 +131,26 @@ pub unsafe fn get_fmu_state<M: Model>(
     names: StateNames,
     state: *mut *mut c_void,
 ) -> Status {
+    // SAFETY: forwarded contract.
+    unsafe { fill_state_slot(inst, names, state, Instance::get_fmu_state) }
+}
+
+/// Fills the importer's FMU-state slot with the handle `make` answers, given
+/// the handle the slot holds (`None` for a NULL one: a new state is wanted).
+///
+/// # Safety
+/// A non-NULL `state` is valid for reads and writes.
+unsafe fn fill_state_slot<M: Model>(
+    inst: &mut Instance<M>,
+    names: StateNames,
+    state: *mut *mut c_void,
+    make: impl FnOnce(&mut Instance<M>, Option<Handle>) -> Result<Handle, Status>,
+) -> Status {
     // SAFETY: a non-NULL `state` is valid for reads and writes (contract).
     let Some(slot) = (unsafe { state.as_mut() }) else {
         return null_argument(inst, names.state);
     };
-    match inst.get_fmu_state(handle(*slot)) {
+    match make(inst, handle(*slot)) {
         Ok(h) => {
             *slot = pointer(h);
             Status::Ok
@@ -250,16 +269,11 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     let Some(input) = (unsafe { slice(bytes, size) }) else {
         return null_argument(inst, "serializedState");
     };
-    // SAFETY: a non-NULL `state` is valid for reads and writes (contract).
-    let Some(slot) = (unsafe { state.as_mut() }) else {
-        return null_argument(inst, names.state);
-    };
-    match inst.deserialize_fmu_state(input, handle(*slot)) {
-        Ok(h) => {
-            *slot = pointer(h);
-            Status::Ok
-        }
-        Err(status) => status,
+    // SAFETY: forwarded contract.
+    unsafe {
+        fill_state_slot(inst, names, state, |inst, existing| {
+            inst.deserialize_fmu_state(input, existing)
+        })
     }
 }
 
