@@ -2,9 +2,10 @@
 # Two clones give byte-identical FMUs (issue 10): builds the FMUs of a second
 # clone of HEAD, at another path and with another target directory, and compares
 # them byte for byte with this checkout's target/fmu (built by step 1 of
-# scripts/test.sh). The clone lives at a fixed path and its target directory in
-# the tools directory, so that a second run on the same machine reuses the
-# compiled dependencies; the clone's own crates are compiled from its own paths.
+# scripts/test.sh). The clone lives at a path fixed for this checkout and its
+# target directory in the tools directory, so that a second run on the same
+# machine reuses the compiled dependencies; the clone's own crates are compiled
+# from its own paths.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -19,7 +20,11 @@ if [[ -n "$(git status --porcelain --untracked-files=no)" ]]; then
 fi
 
 tools="${EELSWIMMER_TOOLS:-$HOME/.cache/eelswimmer-tools}"
-clone=/tmp/eelswimmer-reproducible/clone
+# One clone path per checkout: the same on every run of this checkout (so the
+# compiled dependencies are reused), another for another checkout, so that two
+# test runs on one machine never build in each other's clone.
+checkout_key=$(pwd -P | sha256sum | cut -c1-12)
+clone="/tmp/eelswimmer-reproducible/$checkout_key/clone"
 rm -rf "$clone"
 mkdir -p "$(dirname "$clone")"
 git clone --quiet --no-hardlinks . "$clone"
