@@ -8,11 +8,10 @@
 #      each file in its own process (tests/python/run_each.sh), then one short run through
 #      each of fmpy, libcosim and pythonfmu under valgrind (tests/valgrind/python.sh, with
 #      Debian's python3 in a venv of its own under $EELSWIMMER_TOOLS),
-#   5. with fmi-sim (a Rust FMI importer from crates.io, pinned, --locked) installed into
+#   5. with fmi-sim (a Rust FMI importer from crates.io, pinned, --locked, patched for
+#      FMI 3 arrays: scripts/install-fmi-sim.sh, docs/importers.md) installed into
 #      $EELSWIMMER_TOOLS (default ~/.cache/eelswimmer-tools, outside the clone so that a
-#      later run on the same machine finds it built); its build (bindgen) needs libclang,
-#      which the pinned libclang wheel in .venv provides, and the compiler's builtin
-#      headers (stddef.h), which the wheel lacks: gcc's are used,
+#      later run on the same machine finds it built),
 #   6. the other platforms' libraries under wine and qemu, compared bit for bit with
 #      linux64 (tests/cross/run.sh),
 #   7. a second clone of HEAD builds byte-identical FMUs (tests/reproducible/run.sh).
@@ -30,12 +29,8 @@ if [[ ! -x .venv/bin/python ]]; then
 fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
 
-FMI_SIM_VERSION=0.7.0
-tools="${EELSWIMMER_TOOLS:-$HOME/.cache/eelswimmer-tools}"
-libclang_dir="$(.venv/bin/python -c 'import clang.native, os; print(os.path.dirname(clang.native.__file__))')"
-LIBCLANG_PATH="$libclang_dir" BINDGEN_EXTRA_CLANG_ARGS="-I$(cc -print-file-name=include)" cargo install --quiet fmi-sim --version "$FMI_SIM_VERSION" --locked \
-    --root "$tools" --target-dir "$tools/build"
-export FMI_SIM="$tools/bin/fmi-sim"
+scripts/install-fmi-sim.sh
+export FMI_SIM="${EELSWIMMER_TOOLS:-$HOME/.cache/eelswimmer-tools}/bin/fmi-sim"
 
 # Each test file in its own process, under faulthandler and glibc's malloc checking.
 tests/python/run_each.sh

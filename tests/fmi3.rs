@@ -1134,17 +1134,15 @@ fn me_in(state: MeState) -> Fmu {
 }
 
 /// One row: the function's C name, a call of it, and the states in which the
-/// standard allows it, written here from the standard's state machine, not
-/// from the FMU's table. One deliberate difference: the standard also allows
-/// the four state-vector getters in Initialization Mode; this FMU builds its
-/// state vector when initialisation is left, so it refuses them there, as
-/// its FMI 2 interface does (fmi2 has no such call in Initialization Mode).
+/// standard allows it, written here from the standard's state machine (FMI
+/// 3.0 section 3.2, as the Reference FMUs' `fmi3Functions.c` encodes it), not
+/// from the FMU's table: the four state-vector getters are allowed in
+/// Initialization Mode too.
 type Call = fn(&Fmu) -> fmi3Status;
 
 fn me_rows() -> Vec<(&'static str, Call, &'static [MeState])> {
     use MeState::*;
     const RUNNING: &[MeState] = &[Event, ContinuousTime];
-    const QUERY: &[MeState] = &[Event, ContinuousTime, Terminated];
     const READ: &[MeState] = &[Initialization, Event, ContinuousTime, Terminated];
     vec![
         (
@@ -1182,22 +1180,22 @@ fn me_rows() -> Vec<(&'static str, Call, &'static [MeState])> {
         (
             "fmi3GetContinuousStates",
             |f| f.vector(lib().fmi3GetContinuousStates, STATES).0,
-            QUERY,
+            READ,
         ),
         (
             "fmi3GetContinuousStateDerivatives",
             |f| f.vector(lib().fmi3GetContinuousStateDerivatives, STATES).0,
-            QUERY,
+            READ,
         ),
         (
             "fmi3GetEventIndicators",
             |f| f.vector(lib().fmi3GetEventIndicators, 1).0,
-            QUERY,
+            READ,
         ),
         (
             "fmi3GetNominalsOfContinuousStates",
             |f| f.vector(lib().fmi3GetNominalsOfContinuousStates, STATES).0,
-            QUERY,
+            READ,
         ),
         (
             "fmi3GetNumberOfContinuousStates",
@@ -1267,4 +1265,35 @@ fn every_model_exchange_function_in_every_state_answers_as_the_standard_says() {
         }
     }
     assert_eq!(checked, 5 * 20);
+}
+
+/// In Initialization Mode the state-vector getters answer the state as set so
+/// far: the one fmi3GetFloat64 gives for the state variables, moved by a
+/// parameter set there, and the one model exchange then starts from.
+#[test]
+fn state_vector_getters_in_initialization_mode_answer_the_state_as_set_so_far() {
+    let f = Fmu::new_me();
+    assert_eq!(f.enter_init(0.0, None), OK);
+    let default_x = f.x();
+    assert_eq!(f.set64(&[vr("initial.x")], &[0.25]), OK);
+    let x = f.x();
+    let dx = f.dx();
+    let (s, nominals) = f.vector(lib().fmi3GetNominalsOfContinuousStates, STATES);
+    assert_eq!(s, OK, "{:?}", f.messages());
+    let (s, z) = f.vector(lib().fmi3GetEventIndicators, 1);
+    assert_eq!(s, OK, "{:?}", f.messages());
+    assert_ne!(bits(&x), bits(&default_x), "initial.x moved the state");
+    let state_vrs: Vec<u32> = (0..STATES as u32).map(|i| FIRST_STATE + i).collect();
+    let (s, by_value) = f.get64(&state_vrs, STATES);
+    assert_eq!(s, OK);
+    assert_eq!(bits(&x), bits(&by_value));
+    assert!(x.iter().chain(&dx).chain(&nominals).all(|v| v.is_finite()));
+
+    assert_eq!(unsafe { (lib().fmi3ExitInitializationMode)(f.c) }, OK);
+    assert_eq!(bits(&f.x()), bits(&x));
+    assert_eq!(bits(&f.dx()), bits(&dx));
+    let (_, nominals_after) = f.vector(lib().fmi3GetNominalsOfContinuousStates, STATES);
+    assert_eq!(bits(&nominals_after), bits(&nominals));
+    let (_, z_after) = f.vector(lib().fmi3GetEventIndicators, 1);
+    assert_eq!(bits(&z_after), bits(&z));
 }

@@ -153,6 +153,18 @@ impl EelFmu {
             .ok_or_else(|| Refusal::Error("the model is not initialised".into()))
     }
 
+    /// The swimmer whose state vector the model-exchange getters read: once
+    /// initialised the running one; in Initialization Mode (where FMI 3 allows
+    /// those getters) the preview built from the values set so far, the very
+    /// state `exit_initialization` starts from (and the one fmi3GetFloat64
+    /// answers for the state variables).
+    fn swimmer_for_states(&mut self) -> Result<&Swimmer, Refusal> {
+        if self.initialized {
+            return self.initialised();
+        }
+        self.swimmer_for_outputs().map_err(Refusal::Error)
+    }
+
     /// The swimmer, building the pre-initialisation preview if needed.
     fn swimmer_for_outputs(&mut self) -> Result<&Swimmer, String> {
         if self.swimmer.is_none() {
@@ -443,8 +455,8 @@ impl Model for EelFmu {
             .map_err(|e| Refusal::Error(e.to_string()))
     }
 
-    fn continuous_states(&self, x: &mut [f64]) -> Result<(), Refusal> {
-        x.copy_from_slice(self.initialised()?.state());
+    fn continuous_states(&mut self, x: &mut [f64]) -> Result<(), Refusal> {
+        x.copy_from_slice(self.swimmer_for_states()?.state());
         Ok(())
     }
 
@@ -454,7 +466,7 @@ impl Model for EelFmu {
             .map_err(|e| Refusal::Error(e.to_string()))
     }
 
-    fn nominals_of_continuous_states(&self, nominals: &mut [f64]) -> Result<(), Refusal> {
+    fn nominals_of_continuous_states(&mut self, nominals: &mut [f64]) -> Result<(), Refusal> {
         for (i, n) in nominals.iter_mut().enumerate() {
             *n = exchange::nominal(i);
         }
@@ -462,12 +474,22 @@ impl Model for EelFmu {
     }
 
     fn derivatives(&mut self, dx: &mut [f64]) -> Result<(), Refusal> {
-        dx.copy_from_slice(self.initialised()?.derivative());
+        dx.copy_from_slice(self.swimmer_for_states()?.derivative());
         Ok(())
     }
 
     fn event_indicators(&mut self, z: &mut [f64]) -> Result<(), Refusal> {
-        z[0] = self.initialised()?.sample_indicator(self.sample_level);
+        let initialized = self.initialized;
+        let level = self.sample_level;
+        let swimmer = self.swimmer_for_states()?;
+        // Before initialisation no sample is recorded yet: the level is the
+        // one exit_initialization will start from.
+        let level = if initialized {
+            level
+        } else {
+            sample_index(swimmer.state()[PHASE])
+        };
+        z[0] = swimmer.sample_indicator(level);
         Ok(())
     }
 

@@ -2,6 +2,7 @@
 independent importers: fmpy's FMI 3 support (validation, simulate_fmu, FMU states) and
 fmi-sim; and "FMI 2 and FMI 3 give the same numbers": the default experiment through
 fmpy on both archives, every common output equal bit for bit."""
+import csv
 import os
 import subprocess
 import zipfile
@@ -162,20 +163,128 @@ def fmi_sim_binary() -> Path:
     return Path(os.environ.get("FMI_SIM", default))
 
 
-def test_fmi_sim_reads_arrays_as_scalars_and_is_refused_by_name(fmu3_path, tmp_path):
-    """fmi-sim 0.7.0 (the latest release) loads the FMI 3 archive, instantiates and
-    initialises it, then records every output with fmi3GetFloat64(vr, nValues = 1),
-    arrays included; the FMU refuses that call as the standard requires (nValues counts
-    the elements) with a message naming both counts. When fmi-sim learns arrays this
-    test fails, and should become a comparison with fmpy."""
+# A few seconds of the default experiment (two and a half gait cycles), 10 ms steps.
+FMI_SIM_STOP, FMI_SIM_STEP = 2.0, 0.01
+
+
+def run_fmi_sim(fmu3_path, tmp_path, interface, step=FMI_SIM_STEP, extra=()):
+    """fmi-sim (patched: scripts/install-fmi-sim.sh) on the FMI 3 archive, 0 to
+    FMI_SIM_STOP, output (and, in model exchange, forward Euler) every `step`; its CSV as
+    name -> column (arrays as name[i]). `extra`: more options (an input file, start values)."""
     binary = fmi_sim_binary()
     if not binary.is_file():
-        pytest.fail(f"{binary} not found: scripts/test.sh installs fmi-sim (set $FMI_SIM)")
-    result = tmp_path / "fmi_sim.csv"
-    run = subprocess.run([str(binary), "-vvvv", "--model", fmu3_path, "-o", str(result),
-                          "co-simulation", "-s", "0", "-f", "0.1", "--output-interval", "0.01"],
-                         capture_output=True, text=True, env={**os.environ, "RUST_BACKTRACE": "0", "RUST_LOG": "info"})
-    log = run.stdout + run.stderr
-    assert run.returncode != 0
-    assert "fmi3ExitInitializationMode" in log, log[:2000]
-    assert "fmi3GetFloat64: nValues = 1, but the value references name 9 values" in log, log[:2000]
+        pytest.fail(f"{binary} not found: scripts/install-fmi-sim.sh installs it (set $FMI_SIM)")
+    result = tmp_path / f"fmi_sim_{interface}.csv"
+    run = subprocess.run([str(binary), "--model", fmu3_path, "-o", str(result), *extra[:2],
+                          interface, *extra[2:], "-s", "0", "-f", repr(FMI_SIM_STOP), "--output-interval", repr(step)],
+                         capture_output=True, text=True, env={**os.environ, "RUST_BACKTRACE": "0"})
+    assert run.returncode == 0, (run.stdout + run.stderr)[-3000:]
+    with result.open(newline="") as f:
+        rows = list(csv.reader(f))
+    header, data = rows[0], rows[1:]
+    return {name: np.array([float(r[j]) for r in data]) for j, name in enumerate(header)}
+
+
+def fmi_sim_columns(md3):
+    """What the patched fmi-sim writes for each output of the description: scalars under
+    their names, an array's elements as name[1], name[2], ... (1-based, the names of
+    the FMI 2 archive's element rows)."""
+    columns = {}
+    for v in md3.modelVariables:
+        if v.causality != "output":
+            continue
+        if v.shape:
+            for i in range(int(np.prod(v.shape))):
+                columns[f"{v.name}[{i + 1}]"] = (v.name, i)
+        else:
+            columns[v.name] = (v.name, None)
+    return columns
+
+
+def _as_float64_bits(values):
+    return np.ascontiguousarray(values, dtype=np.float64).view(np.uint64)
+
+
+def _assert_same_doubles(sim, ref, columns):
+    for column, (name, index) in columns.items():
+        expected = ref[name] if index is None else ref[name][:, index]
+        assert np.array_equal(_as_float64_bits(sim[column]), _as_float64_bits(expected)), column
+
+
+def test_fmi_sim_co_simulation_gives_fmpys_numbers_bit_for_bit_arrays_included(fmu3_path, md3,
+                                                                               tmp_path):
+    """fmi-sim and fmpy step the FMI 3 archive with the same call sequence (the same
+    communication grid, start + n h, and no inputs set): every output, each element of
+    the torque arrays included, is the same double. fmi-sim's CSV prints the shortest
+    representation that reads back as the same double, so the comparison is exact.
+    Without the patch, fmi-sim reads the arrays with nValues = 1, the FMU refuses, and
+    the run fails."""
+    columns = fmi_sim_columns(md3)
+    sim = run_fmi_sim(fmu3_path, tmp_path, "co-simulation")
+    missing = [c for c in columns if c not in sim]
+    assert not missing, f"fmi-sim did not write {missing}"
+    ref = _run(fmu3_path, sorted({name for name, _ in columns.values()}),
+               stop_time=FMI_SIM_STOP)
+    assert len(sim["time"]) == len(ref) == round(FMI_SIM_STOP / FMI_SIM_STEP) + 1
+    assert np.array_equal(_as_float64_bits(sim["time"]), _as_float64_bits(ref["time"]))
+    _assert_same_doubles(sim, ref, columns)
+    assert sum(index is not None for _, index in columns.values()) == 3 * 9
+    assert np.ptp(sim["torque.bending[5]"]) > 0, "the elements carry the moments, not zeros"
+    assert not np.array_equal(sim["torque.bending[1]"], sim["torque.bending[9]"]), \
+        "one column per element, not the first element repeated"
+
+
+# fmi-sim's model exchange integrates with forward Euler at its output interval.
+FMI_SIM_EULER_STEP = 1e-3
+
+
+def test_fmi_sim_model_exchange_is_fmpys_forward_euler_bit_for_bit(fmu3_path, md3, tmp_path):
+    """fmi-sim's FMI 3 model exchange (forward Euler, one step per output point, an event
+    iteration wherever the event indicator changes sign) against fmpy's FMI 3 model
+    exchange with its Euler solver at the same step: the same algorithm and call
+    sequence, so the same rows (the event points twice, before and after) and every
+    output the same double, arrays included."""
+    from fmpy import simulate_fmu
+
+    columns = fmi_sim_columns(md3)
+    sim = run_fmi_sim(fmu3_path, tmp_path, "model-exchange", step=FMI_SIM_EULER_STEP)
+    ref = simulate_fmu(fmu3_path, fmi_type="ModelExchange", solver="Euler",
+                       step_size=FMI_SIM_EULER_STEP, output_interval=FMI_SIM_EULER_STEP,
+                       stop_time=FMI_SIM_STOP, output=sorted({n for n, _ in columns.values()}))
+    regular = round(FMI_SIM_STOP / FMI_SIM_EULER_STEP) + 1
+    assert len(sim["time"]) == len(ref) > regular, "the event points are recorded too"
+    assert np.array_equal(_as_float64_bits(sim["time"]), _as_float64_bits(ref["time"]))
+    _assert_same_doubles(sim, ref, columns)
+    assert sim["cycle.count"][-1] == 2
+    assert np.ptp(sim["torque.bending[5]"]) > 0
+
+
+# Law 4's control-point curvatures (1/m), the FMI 3 array input gait.curvature.
+CONTROL_POINT_CURVATURES = [0.0, 1.0, 2.0, 3.0, 2.0, 1.0, 0.0, -1.0]
+
+
+def test_fmi_sim_sets_the_array_input_from_its_element_columns(fmu3_path, md3, tmp_path):
+    """fmi-sim's input table with one column per element, gait.curvature[1] ...
+    gait.curvature[8] (held constant), sets the array input whole at every step
+    (fmi3SetFloat64 with nValues = 8; release 0.7.0 would call it once per column with
+    nValues = 1, which the FMU refuses). The run is fmpy's with the same curvatures as the array's start value, bit
+    for bit: the value is set before initialisation in both, and the later sets at each
+    step change nothing."""
+    from fmpy import simulate_fmu
+
+    inputs = tmp_path / "curvatures.csv"
+    with inputs.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["time"] + [f"gait.curvature[{i + 1}]" for i in range(8)])
+        for t in (0.0, FMI_SIM_STOP):
+            w.writerow([t] + CONTROL_POINT_CURVATURES)
+    columns = fmi_sim_columns(md3)
+    sim = run_fmi_sim(fmu3_path, tmp_path, "co-simulation",
+                      extra=("-i", str(inputs), "--init-values", "gait.law=4"))
+    ref = simulate_fmu(fmu3_path, stop_time=FMI_SIM_STOP, output_interval=FMI_SIM_STEP,
+                       start_values={"gait.law": 4,
+                                     "gait.curvature": np.array(CONTROL_POINT_CURVATURES)},
+                       output=sorted({n for n, _ in columns.values()}))
+    assert np.array_equal(_as_float64_bits(sim["time"]), _as_float64_bits(ref["time"]))
+    _assert_same_doubles(sim, ref, columns)
+    assert abs(sim["head.heading"][-1]) > 0.5, "the curvatures turned the swimmer"

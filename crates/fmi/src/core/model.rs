@@ -176,7 +176,9 @@ pub trait Model {
         Err(Refusal::NotSupported("model exchange (setting the time)"))
     }
 
-    fn continuous_states(&self, _x: &mut [f64]) -> Result<(), Refusal> {
+    /// `&mut`: a model may build its state vector on demand (FMI 3 allows
+    /// this getter, and the three below, in Initialization Mode).
+    fn continuous_states(&mut self, _x: &mut [f64]) -> Result<(), Refusal> {
         Err(Refusal::NotSupported("model exchange (continuous states)"))
     }
 
@@ -185,7 +187,7 @@ pub trait Model {
         Err(Refusal::NotSupported("model exchange (continuous states)"))
     }
 
-    fn nominals_of_continuous_states(&self, _nominals: &mut [f64]) -> Result<(), Refusal> {
+    fn nominals_of_continuous_states(&mut self, _nominals: &mut [f64]) -> Result<(), Refusal> {
         Err(Refusal::NotSupported("model exchange (nominal values)"))
     }
 

@@ -80,9 +80,9 @@ pub const ALIVE: Mask = mask(&State::ALL).without(Fatal);
 /// Model exchange after initialisation: where the time may be set and event
 /// mode entered (FMI 2.0 section 3.2.3, FMI 3.0 section 3.2; the same in both).
 pub const ME_RUNNING: Mask = mask(&[EventMode, ContinuousTimeMode]);
-/// Where derivatives, event indicators, states and nominals may be read. The
-/// state vector exists once initialisation is left (the model is built from
-/// the values set then), so both versions leave Initialization Mode out.
+/// Where derivatives, event indicators, states and nominals may be read after
+/// initialisation; FMI 2 allows them only there, FMI 3 also in Initialization
+/// Mode (`fmi3::states::ME_READABLE`).
 pub const ME_QUERY: Mask = mask(&[EventMode, ContinuousTimeMode, Terminated, Error]);
 
 /// From a front end's function table: the enum of its functions on an

@@ -329,19 +329,19 @@ macro_rules! fmi3_function_table {
                 fn fmi3SetContinuousStates(instance: fmi3Instance, continuousStates: *const fmi3Float64,
                     nContinuousStates: usize) -> fmi3Status
                     => set_continuous_states(instance, continuousStates, nContinuousStates);
-                GetContinuousStateDerivatives [ME_QUERY]
+                GetContinuousStateDerivatives [ME_READABLE]
                 fn fmi3GetContinuousStateDerivatives(instance: fmi3Instance, derivatives: *mut fmi3Float64,
                     nContinuousStates: usize) -> fmi3Status
                     => get_derivatives(instance, derivatives, nContinuousStates);
-                GetEventIndicators [ME_QUERY]
+                GetEventIndicators [ME_READABLE]
                 fn fmi3GetEventIndicators(instance: fmi3Instance, eventIndicators: *mut fmi3Float64,
                     nEventIndicators: usize) -> fmi3Status
                     => get_event_indicators(instance, eventIndicators, nEventIndicators);
-                GetContinuousStates [ME_QUERY]
+                GetContinuousStates [ME_READABLE]
                 fn fmi3GetContinuousStates(instance: fmi3Instance, continuousStates: *mut fmi3Float64,
                     nContinuousStates: usize) -> fmi3Status
                     => get_continuous_states(instance, continuousStates, nContinuousStates);
-                GetNominalsOfContinuousStates [ME_QUERY]
+                GetNominalsOfContinuousStates [ME_READABLE]
                 fn fmi3GetNominalsOfContinuousStates(instance: fmi3Instance, nominals: *mut fmi3Float64,
                     nContinuousStates: usize) -> fmi3Status
                     => get_nominals_of_continuous_states(instance, nominals, nContinuousStates);

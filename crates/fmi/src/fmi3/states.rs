@@ -38,6 +38,13 @@ pub const WRITABLE: Mask = mask(&[
 ]);
 /// Where the standard allows terminating (either interface).
 pub const TERMINABLE: Mask = mask(&[StepComplete, StepFailed, EventMode, ContinuousTimeMode]);
+/// Where FMI 3 lets the state vector, its derivatives, its nominals and the
+/// event indicators be read: Initialization Mode, Event Mode, Continuous-Time
+/// Mode and Terminated (FMI 3.0 section 3.2; the masks of the Reference FMUs'
+/// `fmi3Functions.c`), and Error as every getter here ([`READABLE`]). In
+/// Initialization Mode they answer the state as set so far: the model's
+/// business (`Model::continuous_states`).
+pub const ME_READABLE: Mask = ME_QUERY.or(InitializationMode.bit());
 /// The numbers of states and event indicators: known from instantiation on.
 pub const ME_COUNT: Mask = ALIVE;
 /// Functions of capabilities this FMU lacks: accepted in any live state and
@@ -108,10 +115,24 @@ mod tests {
             [ContinuousTimeMode]
         );
         assert_eq!(allowed(Function::SetContinuousStates), [ContinuousTimeMode]);
-        assert_eq!(
-            allowed(Function::GetContinuousStateDerivatives),
-            [Terminated, Error, EventMode, ContinuousTimeMode]
-        );
+        for f in [
+            Function::GetContinuousStateDerivatives,
+            Function::GetEventIndicators,
+            Function::GetContinuousStates,
+            Function::GetNominalsOfContinuousStates,
+        ] {
+            assert_eq!(
+                allowed(f),
+                [
+                    InitializationMode,
+                    Terminated,
+                    Error,
+                    EventMode,
+                    ContinuousTimeMode
+                ],
+                "{f:?}"
+            );
+        }
         assert!(!Function::DoStep.allowed_in(EventMode));
         assert!(Function::GetFloat64.allowed_in(ContinuousTimeMode));
         assert!(Function::GetDirectionalDerivative.allowed_in(EventMode));
