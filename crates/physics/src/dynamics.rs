@@ -10,7 +10,9 @@ use std::f64::consts::TAU;
 use super::fluid::{self, Friction, Resistance};
 use super::gait::{self, GaitJets, N_FILTERS};
 use super::geometry::Geometry;
-use super::kinematics::{CellKinematics, HeadState, PointKinematics, Shape, body_kinematics};
+use super::kinematics::{
+    CellKinematics, HeadState, PointKinematics, Shape, TailTip, body_kinematics,
+};
 use super::loads;
 use super::math::{Mat3, Quat, Real, Vec3, solve_spd6};
 use super::params::{GaitLaw, Params};
@@ -183,8 +185,6 @@ pub struct Dynamics<T: Real = f64> {
     /// delta: depth of the sections' mass centres below the backbone, m.
     pub ballast_offset: f64,
     pub work: Workspace<T>,
-    /// Scratch for shapes evaluated between steps (the cycle tracker's tail samples).
-    tail_shape: Shape<T>,
 }
 
 /// What the water does at the head's instant, in head-frame components.
@@ -318,7 +318,6 @@ impl<T: Real> Dynamics<T> {
         let resistance = Resistance::new(&params.fluid, &params.hydro);
         Dynamics {
             work: Workspace::with_cells(geom.cells),
-            tail_shape: Shape::with_cells(geom.cells),
             friction: Friction::new(&resistance, &geom),
             sections: Section::all(&geom),
             resistance,
@@ -399,16 +398,16 @@ impl<T: Real> Dynamics<T> {
         head
     }
 
-    /// World position of the tail tip at state y, m: the shape only, in a buffer of
-    /// its own, so that the workspace keeps the last evaluation.
+    /// World position of the tail tip at state y, m: from the strain's values alone,
+    /// cell by cell, so that neither the strain's time derivatives nor the workspace
+    /// (which keeps the last evaluation) are touched.
     pub fn tail_position(&mut self, y: &State<T>, targets: &[T; N_FILTERS]) -> Vec3<T> {
-        let mut shape = std::mem::take(&mut self.tail_shape);
         let gait = self.gait_jets(y, targets);
-        gait.strain_along(self.geom.x_mid[0], self.geom.h, &mut shape.strain);
+        let mut tip = TailTip::new(&self.geom);
+        let (x0, h) = (self.geom.x_mid[0], self.geom.h);
+        gait.strain_values_along(x0, h, self.geom.cells, |k2, k3| tip.cross_cell(k2, k3));
         let head = Self::head_state(y);
-        let tail = head.r0 + head.to_world(shape.tail_tip(&self.geom));
-        self.tail_shape = shape;
-        tail
+        head.r0 + head.to_world(tip.xi)
     }
 
     /// State derivative and the evaluation's loads and powers.

@@ -97,6 +97,18 @@ impl<T: Real> PlaneWave<T> {
     fn at(&self, envelope: Jet<T>, s: Jet<T>, c: Jet<T>) -> Jet<T> {
         envelope * (self.sin * s + self.cos * c) + self.uniform
     }
+
+    /// No wave, only the uniform curvature: [`Self::at`] is `uniform` (the same
+    /// values, up to the sign of an exact zero).
+    fn is_uniform(&self) -> bool {
+        self.sin.is_zero() && self.cos.is_zero()
+    }
+
+    /// The value part of [`Self::at`], by the same operations.
+    #[inline]
+    fn value_at(&self, envelope: T, s: T, c: T) -> T {
+        envelope * (self.sin.v * s + self.cos.v * c) + self.uniform.v
+    }
 }
 
 /// One bending plane's wave under law 3: the coefficients of sin and cos of the
@@ -119,6 +131,13 @@ impl<T: Real> PolynomialWave<T> {
     #[inline]
     fn at(&self, s_rel: f64, s: Jet<T>, c: Jet<T>) -> Jet<T> {
         quadratic(&self.sin, s_rel) * s + quadratic(&self.cos, s_rel) * c + self.uniform
+    }
+
+    /// The value part of [`Self::at`], by the same operations.
+    #[inline]
+    fn value_at(&self, s_rel: f64, s: T, c: T) -> T {
+        let quadratic = |a: &[Jet<T>; 3]| (a[2].v * s_rel + a[1].v) * s_rel + a[0].v;
+        quadratic(&self.sin) * s + quadratic(&self.cos) * c + self.uniform.v
     }
 
     /// The wave lagging by phi_p: with sin(a - p) = s cos p - c sin p and
@@ -267,14 +286,31 @@ impl<T: Real> Spline<T> {
     /// K(X), 1/m; outside [0, L] the end intervals' cubics go on.
     #[inline]
     fn at(&self, x: f64) -> Jet<T> {
-        let u = x * self.knots_per_length;
-        let j = (u.floor().max(0.0) as usize).min(CONTROL_POINTS - 2);
-        let t = u - j as f64;
+        let (j, t) = self.interval(x);
         let r = 1.0 - t;
         self.values[j] * r
             + self.values[j + 1] * t
             + self.second[j] * ((r * r * r - r) / 6.0)
             + self.second[j + 1] * ((t * t * t - t) / 6.0)
+    }
+
+    /// The value part of [`Self::at`], by the same operations.
+    #[inline]
+    fn value_at(&self, x: f64) -> T {
+        let (j, t) = self.interval(x);
+        let r = 1.0 - t;
+        self.values[j].v * r
+            + self.values[j + 1].v * t
+            + self.second[j].v * ((r * r * r - r) / 6.0)
+            + self.second[j + 1].v * ((t * t * t - t) / 6.0)
+    }
+
+    /// The interval j of abscissa x and its local coordinate t in [0, 1].
+    #[inline]
+    fn interval(&self, x: f64) -> (usize, f64) {
+        let u = x * self.knots_per_length;
+        let j = (u.floor().max(0.0) as usize).min(CONTROL_POINTS - 2);
+        (j, u - j as f64)
     }
 }
 
@@ -420,17 +456,18 @@ impl<T: Real> GaitJets<T> {
                 yaw,
                 pitch,
             } => {
-                let mut envelope = (*alpha_per_length * x0 - *alpha).exp();
+                let envelope = (*alpha_per_length * x0 - *alpha).exp();
                 let envelope_step = (*alpha_per_length * h).exp();
-                let (mut s, mut c) = self.angle(x0).sin_cos();
-                let (sh, ch) = (self.wavenumber * h).sin_cos();
-                for k in out.iter_mut() {
-                    *k = Strain {
-                        k3: yaw.at(envelope, s, c),
-                        k2: pitch.at(envelope, s, c),
-                    };
-                    envelope = envelope * envelope_step;
-                    (s, c) = (s * ch + c * sh, c * ch - s * sh);
+                let wave = self.angle(x0).sin_cos();
+                let wave_step = (self.wavenumber * h).sin_cos();
+                let start = (envelope, wave);
+                let steps = (envelope_step, wave_step);
+                let yaw = |e, s, c| yaw.at(e, s, c);
+                if pitch.is_uniform() {
+                    // No pitch wave (a planar gait): K2 is the dive curvature alone.
+                    exponential_along(out, start, steps, yaw, |_, _, _| pitch.uniform);
+                } else {
+                    exponential_along(out, start, steps, yaw, |e, s, c| pitch.at(e, s, c));
                 }
             }
             Profile::Polynomial {
@@ -461,6 +498,57 @@ impl<T: Real> GaitJets<T> {
         }
     }
 
+    /// The values of K2 and K3 alone (1/m) at the abscissae x0, x0 + h, ..., `cells` of
+    /// them, handed to `each` in order: [`Self::strain_along`] without the time
+    /// derivatives, for the shape alone (the cycle tracker's tail samples). Each value
+    /// takes exactly the operations of the jet's value part, so both give the same
+    /// numbers to the last bit.
+    pub fn strain_values_along(&self, x0: f64, h: f64, cells: usize, mut each: impl FnMut(T, T)) {
+        match &self.profile {
+            Profile::Exponential {
+                alpha_per_length,
+                alpha,
+                yaw,
+                pitch,
+            } => {
+                let mut envelope = (alpha_per_length.v * x0 - alpha.v).exp();
+                let envelope_step = (alpha_per_length.v * h).exp();
+                let (mut s, mut c) = self.angle_value(x0).sin_cos();
+                let (sh, ch) = (self.wavenumber.v * h).sin_cos();
+                for _ in 0..cells {
+                    each(pitch.value_at(envelope, s, c), yaw.value_at(envelope, s, c));
+                    envelope = envelope * envelope_step;
+                    (s, c) = (s * ch + c * sh, c * ch - s * sh);
+                }
+            }
+            Profile::Polynomial {
+                per_length,
+                yaw,
+                pitch,
+                ..
+            } => {
+                let (mut s, mut c) = self.angle_value(x0).sin_cos();
+                let (sh, ch) = (self.wavenumber.v * h).sin_cos();
+                for i in 0..cells {
+                    let s_rel = (x0 + i as f64 * h) * per_length;
+                    each(pitch.value_at(s_rel, s, c), yaw.value_at(s_rel, s, c));
+                    (s, c) = (s * ch + c * sh, c * ch - s * sh);
+                }
+            }
+            Profile::ControlPoints { spline, turn, dive } => {
+                for i in 0..cells {
+                    each(dive.v, spline.value_at(x0 + i as f64 * h) + turn.v);
+                }
+            }
+        }
+    }
+
+    /// The value of [`Self::angle`], rad.
+    #[inline]
+    fn angle_value(&self, x: f64) -> T {
+        self.wavenumber.v * x - self.phase.v
+    }
+
     /// Lateral deflection y(X, t) of laws 1 and 3 (m), for comparison with the imposed
     /// shape; None under laws 2 and 4, which impose the curvature itself.
     pub fn deflection(&self, x: f64) -> Option<f64> {
@@ -489,6 +577,45 @@ impl<T: Real> GaitJets<T> {
         };
         let sin = (self.wavenumber.v.re() * x - self.phase.v.re()).sin();
         Some(self.deflection_amplitude.v.re() * envelope * sin)
+    }
+}
+
+/// Laws 1 and 2 along the body (see [`GaitJets::strain_along`]): K3 and K2 of each
+/// cell from the envelope and the wave (sin, cos) there, both advanced by their
+/// steps from `start`, `steps` = (envelope step, wave step).
+///
+/// Steps that do not change in time (the wavelength's and alpha's filters at rest,
+/// the usual case) are constant jets: multiplying by them is a scaling, which gives
+/// the jet product's values (up to the sign of an exact zero) in a third of its
+/// operations.
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn exponential_along<T: Real>(
+    out: &mut [Strain<T>],
+    (mut envelope, (mut s, mut c)): (Jet<T>, (Jet<T>, Jet<T>)),
+    (step, (sh, ch)): (Jet<T>, (Jet<T>, Jet<T>)),
+    k3: impl Fn(Jet<T>, Jet<T>, Jet<T>) -> Jet<T>,
+    k2: impl Fn(Jet<T>, Jet<T>, Jet<T>) -> Jet<T>,
+) {
+    if [step, sh, ch].iter().all(|j| j.is_constant()) {
+        let (step, sh, ch) = (step.v, sh.v, ch.v);
+        for k in out.iter_mut() {
+            *k = Strain {
+                k3: k3(envelope, s, c),
+                k2: k2(envelope, s, c),
+            };
+            envelope = envelope.times(step);
+            (s, c) = (s.times(ch) + c.times(sh), c.times(ch) - s.times(sh));
+        }
+    } else {
+        for k in out.iter_mut() {
+            *k = Strain {
+                k3: k3(envelope, s, c),
+                k2: k2(envelope, s, c),
+            };
+            envelope = envelope * step;
+            (s, c) = (s * ch + c * sh, c * ch - s * sh);
+        }
     }
 }
 
@@ -629,10 +756,27 @@ mod tests {
 
     #[test]
     fn recurrence_along_the_body_matches_direct_evaluation() {
-        let values = both_planes();
-        let rates: [f64; N_FILTERS] = std::array::from_fn(|i| 0.1 * (i as f64) - 0.4);
-        for law in ALL_LAWS {
-            let g = jets(law, &values, &rates);
+        let moving: [f64; N_FILTERS] = std::array::from_fn(|i| 0.1 * (i as f64) - 0.4);
+        // The wavelength's and alpha's filters at rest on their inputs: constant steps.
+        let mut settled = moving;
+        (settled[WAVELENGTH], settled[ALPHA]) = (0.0, 0.0);
+        let mut yaw_only = both_planes();
+        (
+            yaw_only[PITCH_AMPLITUDE],
+            yaw_only[PITCH_CURVATURE_AMPLITUDE],
+        ) = (0.0, 0.0);
+        let mut yaw_only_rates = settled;
+        yaw_only_rates[PITCH_AMPLITUDE..=PITCH_CURVATURE_AMPLITUDE].fill(0.0);
+        let cases = [
+            (both_planes(), moving),
+            (both_planes(), settled),
+            (yaw_only, yaw_only_rates),
+        ];
+        for (law, (values, rates)) in ALL_LAWS
+            .into_iter()
+            .flat_map(|law| cases.map(|case| (law, case)))
+        {
+            let g = GaitJets::new(law, 1.0, &values, &rates, &values, 0.1, 0.7);
             let n = 4000;
             let h = 1.0 / n as f64;
             let mut along = vec![Strain::default(); n];
@@ -648,6 +792,24 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    #[test]
+    fn values_along_the_body_are_the_jets_values_to_the_bit() {
+        let values = both_planes();
+        let rates: [f64; N_FILTERS] = std::array::from_fn(|i| 0.1 * (i as f64) - 0.4);
+        for law in ALL_LAWS {
+            let g = jets(law, &values, &rates);
+            let (n, h) = (97, 1.0 / 97.0);
+            let mut along = vec![Strain::default(); n];
+            g.strain_along(0.5 * h, h, &mut along);
+            let mut cell = along.iter();
+            g.strain_values_along(0.5 * h, h, n, |k2, k3| {
+                let jets = cell.next().expect("no more values than cells");
+                assert_eq!((k2, k3), (jets.k2.v, jets.k3.v), "{law:?}");
+            });
+            assert!(cell.next().is_none(), "{law:?}: one value per cell");
         }
     }
 

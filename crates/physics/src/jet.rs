@@ -68,6 +68,25 @@ impl<T: Real> Jet<T> {
         )
     }
 
+    /// Times a constant k of the scalar type: the product by Jet::constant(k)
+    /// without the products by its zero rates.
+    #[inline]
+    pub fn times(self, k: T) -> Self {
+        Jet::new(self.v * k, self.d * k, self.dd * k)
+    }
+
+    /// Does not change in time: both rates exactly zero.
+    #[inline]
+    pub fn is_constant(self) -> bool {
+        self.d.is_zero() && self.dd.is_zero()
+    }
+
+    /// Exactly zero, rates included.
+    #[inline]
+    pub fn is_zero(self) -> bool {
+        self.v.is_zero() && self.is_constant()
+    }
+
     #[inline]
     pub fn scale(self, k: f64) -> Self {
         Jet::new(self.v * k, self.d * k, self.dd * k)

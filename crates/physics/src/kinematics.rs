@@ -40,6 +40,8 @@ pub struct Shape<T: Real = f64> {
     /// the segment's second half relative to its first half, in the half
     /// rotation's own frame, rad/s (for the actuation power).
     pub half_turn_rate: Vec<Vec3<T>>,
+    /// Every cell's half rotation, computed before the frames are chained.
+    turns: HalfTurns<T>,
 }
 
 /// No cells at all, not even the nose's node: a placeholder that allocates nothing,
@@ -56,6 +58,7 @@ impl<T: Real> Default for Shape<T> {
             mid_spin: Vec::new(),
             mid_spin_rate: Vec::new(),
             half_turn_rate: Vec::new(),
+            turns: HalfTurns::default(),
         }
     }
 }
@@ -73,6 +76,7 @@ impl<T: Real> Shape<T> {
             mid_spin: vec![zero; cells],
             mid_spin_rate: vec![zero; cells],
             half_turn_rate: vec![zero; cells],
+            turns: HalfTurns::with_cells(cells),
         }
     }
 
@@ -102,60 +106,279 @@ impl<T: Real> Shape<T> {
 
     /// Frames, spins and xi along the body (spec-3d section 4), from the strain
     /// already stored at the midpoints.
+    ///
+    /// Every cell's half rotation first (the cells are independent: the compiler
+    /// vectorises that pass across them), then three chains from the nose, each
+    /// short enough to keep its state in registers: the frames, the spins, and xi
+    /// with its rates from both.
     pub fn integrate(&mut self, geom: &Geometry) {
         let (h, n) = (geom.h, geom.cells);
-        let mut frame = Mat3::identity();
-        let (mut spin, mut spin_rate) = (Vec3::zero(), Vec3::zero());
+        self.turns.compute(&self.strain[..n], 0.5 * h);
+        let turns = self.turns.cells(n);
+        chain_frames(&turns, &mut self.mid_frame, &mut self.node_frame);
+        chain_spins(
+            &turns,
+            &mut self.mid_spin,
+            &mut self.mid_spin_rate,
+            &mut self.half_turn_rate,
+        );
+        self.chain_positions(h);
+    }
+
+    /// xi and its rates at the nodes: each segment adds h t1 and its rates at its
+    /// midpoint.
+    fn chain_positions(&mut self, h: f64) {
+        if self.turns.planar {
+            return self.chain_positions_in_plane(h);
+        }
+        let n = self.mid_frame.len().min(self.xi.len() - 1);
         let (mut xi, mut xi_rate, mut xi_acc) = (Vec3::zero(), Vec3::zero(), Vec3::zero());
-        self.node_frame[0] = frame;
         self.xi[0] = xi;
         self.xi_rate[0] = xi_rate;
         self.xi_acc[0] = xi_acc;
-        let cells = self.strain[..n]
+        let cells = self.mid_frame[..n]
             .iter()
-            .zip(&mut self.mid_frame[..n])
-            .zip(&mut self.mid_spin[..n])
-            .zip(&mut self.mid_spin_rate[..n])
-            .zip(&mut self.half_turn_rate[..n]);
-        let nodes = self.node_frame[1..=n]
+            .zip(&self.mid_spin[..n])
+            .zip(&self.mid_spin_rate[..n]);
+        let nodes = self.xi[1..=n]
             .iter_mut()
-            .zip(&mut self.xi[1..=n])
             .zip(&mut self.xi_rate[1..=n])
             .zip(&mut self.xi_acc[1..=n]);
-        for (((((k, mid_frame), mid_spin_out), mid_rate_out), turn), (((node, x), xr), xa)) in
-            cells.zip(nodes)
-        {
-            let half = HalfTurn::new(*k, 0.5 * h);
-            let (mid, mid_spin, mid_spin_rate) = half.apply(&frame, spin, spin_rate);
-            let (rate, acc) = tangent_rates(mid_spin, mid_spin_rate);
+        for (((mid, &spin), &spin_rate), ((x, xr), xa)) in cells.zip(nodes) {
+            let (rate, acc) = tangent_rates(spin, spin_rate);
             xi = xi + mid.c[0] * h;
             xi_rate = xi_rate + mid.mul_transverse(rate.y, rate.z) * h;
             xi_acc = xi_acc + mid.mul_vec(acc) * h;
-            (frame, spin, spin_rate) = half.apply(&mid, mid_spin, mid_spin_rate);
-            *mid_frame = mid;
-            *mid_spin_out = mid_spin;
-            *mid_rate_out = mid_spin_rate;
-            *turn = half.spin;
-            *node = frame;
             *x = xi;
             *xr = xi_rate;
             *xa = xi_acc;
         }
     }
 
-    /// xi(L) alone, from the strain already stored: the same discrete shape as
-    /// [`Self::integrate`] without its rates (the cycle tracker's tail samples).
-    pub fn tail_tip(&self, geom: &Geometry) -> Vec3<T> {
-        let h = geom.h;
-        let mut frame = Mat3::identity();
-        let mut xi = Vec3::zero();
-        for k in &self.strain[..geom.cells] {
-            let e = HalfTurn::rotation(k.k2.v * (0.5 * h), k.k3.v * (0.5 * h));
-            let mid = frame.mul_mat(&e);
-            xi = xi + mid.c[0] * h;
-            frame = mid.mul_mat(&e);
+    /// [`Self::chain_positions`] of a planar body (frames [t1 t2 e3], spins along
+    /// e3): with Om = (0, 0, w) and dOm/dt = (0, 0, w'), t1' = w t2 and
+    /// t1'' = -w^2 t1 + w' t2, in the plane; the same values as the general forms
+    /// (up to the sign of an exact zero) without their products by the zeros.
+    fn chain_positions_in_plane(&mut self, h: f64) {
+        let n = self.mid_frame.len().min(self.xi.len() - 1);
+        let zero = T::zero();
+        let (mut xi, mut xi_rate, mut xi_acc) = ([zero; 2], [zero; 2], [zero; 2]);
+        self.xi[0] = Vec3::zero();
+        self.xi_rate[0] = Vec3::zero();
+        self.xi_acc[0] = Vec3::zero();
+        let cells = self.mid_frame[..n]
+            .iter()
+            .zip(&self.mid_spin[..n])
+            .zip(&self.mid_spin_rate[..n]);
+        let nodes = self.xi[1..=n]
+            .iter_mut()
+            .zip(&mut self.xi_rate[1..=n])
+            .zip(&mut self.xi_acc[1..=n]);
+        let in_plane = |v: [T; 2]| Vec3::new(v[0], v[1], zero);
+        for (((mid, spin), spin_rate), ((x, xr), xa)) in cells.zip(nodes) {
+            let (t1, t2) = (mid.c[0].to_array(), mid.c[1].to_array());
+            let (w, w_rate) = (spin.z, spin_rate.z);
+            let curving = -(w * w);
+            for j in 0..2 {
+                xi[j] = xi[j] + t1[j] * h;
+                xi_rate[j] = xi_rate[j] + t2[j] * w * h;
+                xi_acc[j] = xi_acc[j] + (t1[j] * curving + t2[j] * w_rate) * h;
+            }
+            *x = in_plane(xi);
+            *xr = in_plane(xi_rate);
+            *xa = in_plane(xi_acc);
         }
-        xi
+    }
+}
+
+/// R_s at the midpoints and the nodes: R_mid = R_i E, R_i+1 = R_mid E.
+fn chain_frames<T: Real>(
+    turns: &HalfTurnsRef<'_, T>,
+    mid_frame: &mut [Mat3<T>],
+    node_frame: &mut [Mat3<T>],
+) {
+    if turns.planar {
+        return chain_frames_in_plane(turns, mid_frame, node_frame);
+    }
+    let n = turns.len();
+    let turns = turns.cut(n);
+    let mut frame = Mat3::identity();
+    node_frame[0] = frame;
+    let (mid_frame, node_frame) = (&mut mid_frame[..n], &mut node_frame[1..=n]);
+    for i in 0..n {
+        let (mid_out, node_out) = (&mut mid_frame[i], &mut node_frame[i]);
+        let e = turns.rotation(i);
+        let mid = frame.mul_mat(&e);
+        frame = mid.mul_mat(&e);
+        *mid_out = mid;
+        *node_out = frame;
+    }
+}
+
+/// The midpoints' spins and spin rates, each carried through the half turns
+/// ([`HalfTurn::carry`]) from the nose, where the section does not turn.
+fn chain_spins<T: Real>(
+    turns: &HalfTurnsRef<'_, T>,
+    mid_spin: &mut [Vec3<T>],
+    mid_spin_rate: &mut [Vec3<T>],
+    half_turn_rate: &mut [Vec3<T>],
+) {
+    if turns.planar {
+        return chain_spins_in_plane(turns, mid_spin, mid_spin_rate, half_turn_rate);
+    }
+    let n = turns.len();
+    let turns = turns.cut(n);
+    let (mut spin, mut spin_rate) = (Vec3::zero(), Vec3::zero());
+    let (mid_spin, mid_spin_rate) = (&mut mid_spin[..n], &mut mid_spin_rate[..n]);
+    let half_turn_rate = &mut half_turn_rate[..n];
+    for i in 0..n {
+        let (spin_out, rate_out) = (&mut mid_spin[i], &mut mid_spin_rate[i]);
+        let turn_out = &mut half_turn_rate[i];
+        let half = turns.get(i);
+        let (mid_spin, mid_spin_rate) = half.carry(spin, spin_rate);
+        (spin, spin_rate) = half.carry(mid_spin, mid_spin_rate);
+        *spin_out = mid_spin;
+        *rate_out = mid_spin_rate;
+        *turn_out = half.spin;
+    }
+}
+
+/// [`chain_frames`] when every E turns about t3: so does every frame, whose third
+/// column stays e3 and whose first two have no third component; the products by
+/// those zeros and ones are left out (the same values, up to the sign of an exact zero).
+fn chain_frames_in_plane<T: Real>(
+    turns: &HalfTurnsRef<'_, T>,
+    mid_frame: &mut [Mat3<T>],
+    node_frame: &mut [Mat3<T>],
+) {
+    let n = turns.len();
+    // The frame's first two columns, (x, y) components.
+    let (mut t1, mut t2) = ([T::cst(1.0), T::zero()], [T::zero(), T::cst(1.0)]);
+    node_frame[0] = Mat3::identity();
+    let [d0, d1, _, _, f0c, _] = turns.rotation;
+    let cells = mid_frame[..n]
+        .iter_mut()
+        .zip(&mut node_frame[1..=n])
+        .zip(d0.iter().zip(d1).zip(f0c));
+    for ((mid_out, node_out), ((&d0, &d1), &f0c)) in cells {
+        let (m1, m2) = turn_in_plane((t1, t2), d0, d1, f0c);
+        (t1, t2) = turn_in_plane((m1, m2), d0, d1, f0c);
+        *mid_out = in_plane_frame(m1, m2);
+        *node_out = in_plane_frame(t1, t2);
+    }
+}
+
+/// [t1 t2] E in the plane, from the (x, y) components of t1 and t2, for E's
+/// columns (d0, f0c) and (-f0c, d1) there: the products of `Mat3::mul_mat` but
+/// for those by the zeros.
+#[inline(always)]
+fn turn_in_plane<T: Real>((t1, t2): ([T; 2], [T; 2]), d0: T, d1: T, f0c: T) -> ([T; 2], [T; 2]) {
+    let column = |p: T, q: T| [t1[0] * p + t2[0] * q, t1[1] * p + t2[1] * q];
+    (column(d0, f0c), column(-f0c, d1))
+}
+
+/// The frame [t1 t2 e3] from the (x, y) components of t1 and t2.
+#[inline(always)]
+fn in_plane_frame<T: Real>(t1: [T; 2], t2: [T; 2]) -> Mat3<T> {
+    let zero = T::zero();
+    Mat3::from_columns(
+        Vec3::new(t1[0], t1[1], zero),
+        Vec3::new(t2[0], t2[1], zero),
+        Vec3::new(zero, zero, T::cst(1.0)),
+    )
+}
+
+/// [`chain_spins`] when every spin lies along t3 (= e3 along the whole body): each
+/// half turn adds c' to the spin and c'' to its rate.
+fn chain_spins_in_plane<T: Real>(
+    turns: &HalfTurnsRef<'_, T>,
+    mid_spin: &mut [Vec3<T>],
+    mid_spin_rate: &mut [Vec3<T>],
+    half_turn_rate: &mut [Vec3<T>],
+) {
+    let n = turns.len();
+    let (mut spin, mut spin_rate) = (T::zero(), T::zero());
+    let along_t3 = |v: T| Vec3::new(T::zero(), T::zero(), v);
+    let cells = mid_spin[..n]
+        .iter_mut()
+        .zip(&mut mid_spin_rate[..n])
+        .zip(&mut half_turn_rate[..n])
+        .zip(turns.spin[2].iter().zip(turns.spin_rate[2]));
+    for (((spin_out, rate_out), turn_out), (&cd, &cdd)) in cells {
+        let (mid, mid_rate) = (spin + cd, spin_rate + cdd);
+        (spin, spin_rate) = (mid + cd, mid_rate + cdd);
+        *spin_out = along_t3(mid);
+        *rate_out = along_t3(mid_rate);
+        *turn_out = along_t3(cd);
+    }
+}
+
+/// xi(L) alone, the tail tip in the head frame, m: the same discrete shape as
+/// [`Shape::integrate`] without its rates or any stored cell, fed the strain's
+/// values cell by cell from the nose (the cycle tracker's tail samples).
+pub struct TailTip<T: Real> {
+    /// The cell h and its half, m.
+    h: f64,
+    half_h: f64,
+    /// Every cell so far had K2 = 0: the frame turns about e3 alone.
+    in_plane: bool,
+    /// R_s at the node reached so far.
+    frame: Mat3<T>,
+    /// xi at that node, m.
+    pub xi: Vec3<T>,
+}
+
+impl<T: Real> TailTip<T> {
+    /// At the nose, before the first cell.
+    pub fn new(geom: &Geometry) -> Self {
+        TailTip {
+            h: geom.h,
+            half_h: 0.5 * geom.h,
+            in_plane: true,
+            frame: Mat3::identity(),
+            xi: Vec3::zero(),
+        }
+    }
+
+    /// Across the next cell, of strain (K2, K3), 1/m.
+    #[inline]
+    pub fn cross_cell(&mut self, k2: T, k3: T) {
+        self.in_plane &= k2.is_zero();
+        if self.in_plane {
+            self.cross_cell_in_plane(k3);
+        } else {
+            self.cross_cell_in_space(k2, k3);
+        }
+    }
+
+    #[inline(always)]
+    fn cross_cell_in_space(&mut self, k2: T, k3: T) {
+        let e = HalfTurn::rotation(k2 * self.half_h, k3 * self.half_h);
+        let mid = self.frame.mul_mat(&e);
+        self.xi = self.xi + mid.c[0] * self.h;
+        self.frame = mid.mul_mat(&e);
+    }
+
+    /// [`Self::cross_cell`] with K2 = 0 on a frame that turns about e3: as in
+    /// [`chain_frames_in_plane`], the same values (up to the sign of an exact zero)
+    /// without the products by the zeros.
+    #[inline(always)]
+    fn cross_cell_in_plane(&mut self, k3: T) {
+        let c = k3 * self.half_h;
+        let s = c * c;
+        let (f0, f1) = rotation_coefficients(s);
+        let one = T::cst(1.0);
+        let (d0, d1, f0c) = (one - f1 * s, one - f1 * c * c, f0 * c);
+        let f = &self.frame;
+        let node = ([f.c[0].x, f.c[0].y], [f.c[1].x, f.c[1].y]);
+        let mid = turn_in_plane(node, d0, d1, f0c);
+        let (t1, t2) = turn_in_plane(mid, d0, d1, f0c);
+        self.xi = Vec3::new(
+            self.xi.x + mid.0[0] * self.h,
+            self.xi.y + mid.0[1] * self.h,
+            self.xi.z,
+        );
+        self.frame = in_plane_frame(t1, t2);
     }
 }
 
@@ -279,18 +502,49 @@ struct HalfTurn<T: Real> {
 }
 
 impl<T: Real> HalfTurn<T> {
-    #[inline]
     /// With theta = (0, b, c) (no torsion), the general forms
     /// E = I + f0 hat(theta) + f1 hat(theta)^2,
     /// spin = theta' - f1 theta x theta' + f2 theta x (theta x theta') and its rate
     /// reduce to a few products: theta x theta' = (b c' - c b', 0, 0).
+    #[inline(always)]
     fn new(k: Strain<T>, half_length: f64) -> Self {
+        Self::with_coefficients(k, half_length, rodrigues_coefficients)
+    }
+
+    /// [`Self::new`] for theta = (0, 0, c), with (f0, f1) from `coefficients`: the
+    /// general forms without their products by the zero b and its rates (the same
+    /// values, up to the sign of an exact zero): E turns about t3 alone,
+    /// theta x theta' = 0, and the spin is c' t3.
+    #[inline(always)]
+    fn in_plane(k3: Jet<T>, half_length: f64, coefficients: impl FnOnce(T) -> (T, T)) -> Self {
+        let (c, cd, cdd) = (k3.v * half_length, k3.d * half_length, k3.dd * half_length);
+        let s = c * c;
+        let (f0, f1) = coefficients(s);
+        let (zero, one, f0c) = (T::zero(), T::cst(1.0), f0 * c);
+        HalfTurn {
+            rotation: Mat3::from_columns(
+                Vec3::new(one - f1 * s, f0c, zero),
+                Vec3::new(-f0c, one - f1 * c * c, zero),
+                Vec3::new(zero, zero, one),
+            ),
+            spin: Vec3::new(zero, zero, cd),
+            spin_rate: Vec3::new(zero, zero, cdd),
+        }
+    }
+
+    /// [`Self::new`] with the Rodrigues coefficients of theta^2 from `coefficients`.
+    #[inline(always)]
+    fn with_coefficients(
+        k: Strain<T>,
+        half_length: f64,
+        coefficients: impl FnOnce(T) -> [T; 5],
+    ) -> Self {
         let (b, c) = (k.k2.v * half_length, k.k3.v * half_length);
         let (bd, cd) = (k.k2.d * half_length, k.k3.d * half_length);
         let (bdd, cdd) = (k.k2.dd * half_length, k.k3.dd * half_length);
         let s = b * b + c * c;
         let s_rate = (b * bd + c * cd) * 2.0;
-        let [f0, f1, f2, f1p, f2p] = rodrigues_coefficients(s);
+        let [f0, f1, f2, f1p, f2p] = coefficients(s);
         let rotation = Self::rotation_from(b, c, s, f0, f1);
         // w = (theta x theta')_1, w2 = (theta x theta'')_1.
         let w = b * cd - c * bd;
@@ -310,6 +564,7 @@ impl<T: Real> HalfTurn<T> {
     }
 
     /// exp(hat(theta)) for theta = (0, b, c).
+    #[inline(always)]
     fn rotation(b: T, c: T) -> Mat3<T> {
         let s = b * b + c * c;
         let (f0, f1) = rotation_coefficients(s);
@@ -328,21 +583,190 @@ impl<T: Real> HalfTurn<T> {
         )
     }
 
-    /// The frame R E, and the spin and spin rate carried through E.
-    #[inline]
-    fn apply(
-        &self,
-        frame: &Mat3<T>,
-        spin: Vec3<T>,
-        spin_rate: Vec3<T>,
-    ) -> (Mat3<T>, Vec3<T>, Vec3<T>) {
+    /// The spin and spin rate carried through E: Om' = E^T Om + spin, and its rate.
+    #[inline(always)]
+    fn carry(&self, spin: Vec3<T>, spin_rate: Vec3<T>) -> (Vec3<T>, Vec3<T>) {
         let e = &self.rotation;
         let carried = e.tr_mul_vec(spin);
         (
-            frame.mul_mat(e),
             carried + self.spin,
             e.tr_mul_vec(spin_rate) + carried.cross(self.spin) + self.spin_rate,
         )
+    }
+}
+
+/// Every cell's [`HalfTurn`], one array per component: the cells do not depend on
+/// each other, so one pass over arrays computes them all, two cells at a time
+/// where the compiler vectorises. E is kept as its six distinct entries
+/// (E = I + f0 hat(theta) + f1 hat(theta)^2 is symmetric but for the f0 part).
+#[derive(Clone, Debug)]
+struct HalfTurns<T: Real> {
+    /// 1 - f1 theta^2, 1 - f1 c^2, 1 - f1 b^2 (the diagonal), f0 b, f0 c, f1 b c.
+    rotation: [Vec<T>; 6],
+    spin: [Vec<T>; 3],
+    spin_rate: [Vec<T>; 3],
+    /// K2 is exactly zero in every cell, value and rates: every theta is along
+    /// t3, so E is a turn about t3, and the spins lie along t3.
+    planar: bool,
+}
+
+impl<T: Real> Default for HalfTurns<T> {
+    fn default() -> Self {
+        HalfTurns {
+            rotation: Default::default(),
+            spin: Default::default(),
+            spin_rate: Default::default(),
+            planar: false,
+        }
+    }
+}
+
+impl<T: Real> HalfTurns<T> {
+    fn with_cells(cells: usize) -> Self {
+        let column = || vec![T::zero(); cells];
+        HalfTurns {
+            rotation: std::array::from_fn(|_| column()),
+            spin: std::array::from_fn(|_| column()),
+            spin_rate: std::array::from_fn(|_| column()),
+            planar: false,
+        }
+    }
+
+    /// The half turns of the cells of strain `strain`, theta = K `half_length`.
+    fn compute(&mut self, strain: &[Strain<T>], half_length: f64) {
+        let n = strain.len();
+        let mut out = HalfTurnsMut {
+            rotation: self.rotation.each_mut().map(|v| &mut v[..n]),
+            spin: self.spin.each_mut().map(|v| &mut v[..n]),
+            spin_rate: self.spin_rate.each_mut().map(|v| &mut v[..n]),
+        };
+        self.planar = strain
+            .iter()
+            .all(|k| k.k2.v.is_zero() && k.k2.d.is_zero() && k.k2.dd.is_zero());
+        // Every cell by the short series first (one branch-free pass), then the
+        // rare cells bent too much for it again with the general coefficients.
+        let mut all_short = true;
+        if self.planar {
+            for (i, k) in strain.iter().enumerate() {
+                let turn = HalfTurn::in_plane(k.k3, half_length, |s| {
+                    all_short &= s.re() < SHORT_SERIES_LIMIT;
+                    (
+                        series::<T, 5>(s, &SERIES[0]).0,
+                        series::<T, 5>(s, &SERIES[1]).0,
+                    )
+                });
+                out.set(i, &turn);
+            }
+        } else {
+            for (i, k) in strain.iter().enumerate() {
+                let turn = HalfTurn::with_coefficients(*k, half_length, |s| {
+                    all_short &= s.re() < SHORT_SERIES_LIMIT;
+                    series_coefficients_at::<T, 5>(s)
+                });
+                out.set(i, &turn);
+            }
+        }
+        if all_short {
+            return;
+        }
+        for (i, k) in strain.iter().enumerate() {
+            let (b, c) = (k.k2.v * half_length, k.k3.v * half_length);
+            if (b * b + c * c).re() >= SHORT_SERIES_LIMIT {
+                out.set(i, &HalfTurn::new(*k, half_length));
+            }
+        }
+    }
+
+    /// The first `n` cells' columns, for reading them in a loop without bounds checks.
+    fn cells(&self, n: usize) -> HalfTurnsRef<'_, T> {
+        HalfTurnsRef {
+            planar: self.planar,
+            rotation: self.rotation.each_ref().map(|v| &v[..n]),
+            spin: self.spin.each_ref().map(|v| &v[..n]),
+            spin_rate: self.spin_rate.each_ref().map(|v| &v[..n]),
+        }
+    }
+}
+
+/// [`HalfTurns`]' columns cut to the cells, to write.
+struct HalfTurnsMut<'a, T> {
+    rotation: [&'a mut [T]; 6],
+    spin: [&'a mut [T]; 3],
+    spin_rate: [&'a mut [T]; 3],
+}
+
+impl<T: Real> HalfTurnsMut<'_, T> {
+    #[inline(always)]
+    fn set(&mut self, i: usize, turn: &HalfTurn<T>) {
+        let e = &turn.rotation;
+        let entries = [e.c[0].x, e.c[1].y, e.c[2].z, e.c[2].x, e.c[0].y, e.c[1].z];
+        for (column, entry) in self.rotation.iter_mut().zip(entries) {
+            column[i] = entry;
+        }
+        for (column, v) in self.spin.iter_mut().zip(turn.spin.to_array()) {
+            column[i] = v;
+        }
+        for (column, v) in self.spin_rate.iter_mut().zip(turn.spin_rate.to_array()) {
+            column[i] = v;
+        }
+    }
+}
+
+/// [`HalfTurns`]' columns cut to the cells, to read.
+struct HalfTurnsRef<'a, T> {
+    planar: bool,
+    rotation: [&'a [T]; 6],
+    spin: [&'a [T]; 3],
+    spin_rate: [&'a [T]; 3],
+}
+
+impl<T: Real> HalfTurnsRef<'_, T> {
+    fn len(&self) -> usize {
+        self.rotation[0].len()
+    }
+
+    /// E of cell i.
+    #[inline(always)]
+    fn rotation(&self, i: usize) -> Mat3<T> {
+        let r = &self.rotation;
+        let (d0, d1, d2) = (r[0][i], r[1][i], r[2][i]);
+        let (f0b, f0c, f1bc) = (r[3][i], r[4][i], r[5][i]);
+        Mat3::from_columns(
+            Vec3::new(d0, f0c, -f0b),
+            Vec3::new(-f0c, d1, f1bc),
+            Vec3::new(f0b, f1bc, d2),
+        )
+    }
+
+    /// The same columns, each cut to `n` cells where the caller's loop sees it, so
+    /// that reading cells below `n` needs no bounds check.
+    #[inline(always)]
+    fn cut(&self, n: usize) -> Self {
+        let r = &self.rotation;
+        let (s, sr) = (&self.spin, &self.spin_rate);
+        HalfTurnsRef {
+            planar: self.planar,
+            rotation: [
+                &r[0][..n],
+                &r[1][..n],
+                &r[2][..n],
+                &r[3][..n],
+                &r[4][..n],
+                &r[5][..n],
+            ],
+            spin: [&s[0][..n], &s[1][..n], &s[2][..n]],
+            spin_rate: [&sr[0][..n], &sr[1][..n], &sr[2][..n]],
+        }
+    }
+
+    #[inline(always)]
+    fn get(&self, i: usize) -> HalfTurn<T> {
+        let vec = |v: &[&[T]; 3]| Vec3::new(v[0][i], v[1][i], v[2][i]);
+        HalfTurn {
+            rotation: self.rotation(i),
+            spin: vec(&self.spin),
+            spin_rate: vec(&self.spin_rate),
+        }
     }
 }
 
@@ -529,6 +953,118 @@ mod tests {
         }
         shape.integrate(geom);
         shape
+    }
+
+    #[test]
+    fn the_half_turns_pass_gives_each_cells_half_turn_to_the_bit() {
+        // |theta|^2 from 0 to about 1: the short series, the long one and the closed
+        // forms, in one body.
+        let strain: Vec<Strain<f64>> = (0..60)
+            .map(|i| {
+                let x = i as f64 * 0.05;
+                Strain {
+                    k2: Jet::new(20.0 * x * x.sin(), 3.0 * x.cos(), -7.0 * x),
+                    k3: Jet::new(25.0 * x * x.cos() - 4.0, -2.0 * x, 5.0 * x.sin()),
+                }
+            })
+            .collect();
+        let half_length = 0.02;
+        let mut turns = HalfTurns::with_cells(strain.len());
+        turns.compute(&strain, half_length);
+        let cells = turns.cells(strain.len());
+        let mut regimes = [0; 3];
+        for (i, k) in strain.iter().enumerate() {
+            let (b, c) = (k.k2.v * half_length, k.k3.v * half_length);
+            let s = b * b + c * c;
+            regimes[(s >= SHORT_SERIES_LIMIT) as usize + (s >= SERIES_LIMIT) as usize] += 1;
+            let (got, expected) = (cells.get(i), HalfTurn::new(*k, half_length));
+            assert_eq!(got.rotation, expected.rotation, "cell {i}");
+            assert_eq!(got.spin, expected.spin, "cell {i}");
+            assert_eq!(got.spin_rate, expected.spin_rate, "cell {i}");
+        }
+        assert!(regimes.iter().all(|&n| n > 0), "every regime: {regimes:?}");
+    }
+
+    #[test]
+    fn a_planar_body_gives_the_general_forms_values() {
+        // K2 = 0 throughout; |theta|^2 in all three Rodrigues regimes.
+        let strain: Vec<Strain<f64>> = (0..60)
+            .map(|i| {
+                let x = i as f64 * 0.05;
+                let k3 = Jet::new(25.0 * x * x.cos() - 4.0, -2.0 * x, 5.0 * x.sin());
+                Strain {
+                    k2: Jet::zero(),
+                    k3,
+                }
+            })
+            .collect();
+        let (n, half_length) = (strain.len(), 0.02);
+        let mut turns = HalfTurns::with_cells(n);
+        turns.compute(&strain, half_length);
+        assert!(turns.planar);
+        let planar = turns.cells(n);
+        for (i, k) in strain.iter().enumerate() {
+            // == on f64: equal values, whatever the sign of an exact zero.
+            let (got, expected) = (planar.get(i), HalfTurn::new(*k, half_length));
+            assert_eq!(got.rotation, expected.rotation, "cell {i}");
+            assert_eq!(got.spin, expected.spin, "cell {i}");
+            assert_eq!(got.spin_rate, expected.spin_rate, "cell {i}");
+        }
+        let mut general = turns.cells(n);
+        general.planar = false;
+        let chains = |turns: &HalfTurnsRef<'_, f64>| {
+            let mut shape = Shape::with_cells(n);
+            chain_frames(turns, &mut shape.mid_frame, &mut shape.node_frame);
+            chain_spins(
+                turns,
+                &mut shape.mid_spin,
+                &mut shape.mid_spin_rate,
+                &mut shape.half_turn_rate,
+            );
+            shape.turns.planar = turns.planar;
+            shape.chain_positions(2.0 * half_length);
+            shape
+        };
+        let (a, b) = (chains(&planar), chains(&general));
+        assert_eq!(a.mid_frame, b.mid_frame);
+        assert_eq!(a.node_frame, b.node_frame);
+        assert_eq!(a.mid_spin, b.mid_spin);
+        assert_eq!(a.mid_spin_rate, b.mid_spin_rate);
+        assert_eq!(a.half_turn_rate, b.half_turn_rate);
+        assert_eq!(a.xi, b.xi);
+        assert_eq!(a.xi_rate, b.xi_rate);
+        assert_eq!(a.xi_acc, b.xi_acc);
+        assert!(a.node_frame[n].c[0].y.abs() > 0.1, "the body bends");
+        assert!(a.xi_acc[n].norm() > 0.1, "the body moves");
+    }
+
+    #[test]
+    fn the_tail_tip_alone_is_the_integrated_shapes_to_the_bit() {
+        let geom = Geometry::new(
+            &BodyParams::default(),
+            &FluidParams::default(),
+            &HydroParams::default(),
+            40,
+        );
+        let bent = shape_at(&geom, 0.3);
+        // The same K3 with K2 = 0, then K2 = 0 up to the middle only.
+        let mut planar = bent.clone();
+        planar.strain.iter_mut().for_each(|k| k.k2 = Jet::zero());
+        let mut half_planar = bent.clone();
+        half_planar.strain[..20]
+            .iter_mut()
+            .for_each(|k| k.k2 = Jet::zero());
+        for mut shape in [bent, planar, half_planar] {
+            shape.integrate(&geom);
+            let mut tip = TailTip::new(&geom);
+            for k in &shape.strain {
+                tip.cross_cell(k.k2.v, k.k3.v);
+            }
+            // Bit for bit in space; in the plane, == (up to the sign of an exact zero).
+            assert_eq!(tip.xi, shape.xi[geom.cells]);
+            let xi = tip.xi;
+            assert!(xi.norm() > 0.1, "a bent body of length 1 m: {xi:?}");
+        }
     }
 
     #[test]
