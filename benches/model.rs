@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use eelswimmer::model::dynamics::{Dynamics, state};
 use eelswimmer::model::gait::N_FILTERS;
-use eelswimmer::model::swimmer::Tangent;
+use eelswimmer::model::swimmer::{Tangent, TangentOf};
 use eelswimmer::{GaitInputs, Params, Swimmer};
 
 /// Ten simulated seconds of the paper's initial gait, at 10 ms communication points.
@@ -82,7 +82,13 @@ fn directional_derivative(c: &mut Criterion) {
     ] {
         group.bench_function(name, |b| {
             b.iter(|| {
-                let t = tangent.directional(black_box(&y), &u, &seed, &[0.0; N_FILTERS]);
+                let t = tangent.directional(
+                    black_box(&y),
+                    &u,
+                    &seed,
+                    &[0.0; N_FILTERS],
+                    TangentOf::DerivativesAndOutputs,
+                );
                 black_box(t.evaluation.power_fluid)
             })
         });

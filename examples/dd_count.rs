@@ -18,7 +18,7 @@ use std::hint::black_box;
 
 use eelswimmer::model::dynamics::{Dynamics, State, state};
 use eelswimmer::model::gait::{self, N_FILTERS};
-use eelswimmer::model::swimmer::Tangent;
+use eelswimmer::model::swimmer::{Tangent, TangentOf};
 use eelswimmer::{GaitInputs, Params, Swimmer};
 
 /// Evaluations per counted function.
@@ -42,7 +42,13 @@ fn plain(p: &Point) {
 fn dual(p: &Point, seed_y: &State, seed_u: &[f64; N_FILTERS]) {
     let mut tangent = Tangent::new(&p.params);
     for _ in 0..REPS {
-        black_box(tangent.directional(black_box(&p.y), &p.u, seed_y, seed_u));
+        black_box(tangent.directional(
+            black_box(&p.y),
+            &p.u,
+            seed_y,
+            seed_u,
+            TangentOf::DerivativesAndOutputs,
+        ));
     }
 }
 

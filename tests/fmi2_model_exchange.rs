@@ -568,7 +568,7 @@ fn co_simulation_serves_the_directional_derivatives_of_model_exchange_at_the_com
 #[test]
 fn dual_evaluation_cost_in_plain_evaluations() {
     use eelswimmer::model::dynamics::{Dynamics, state};
-    use eelswimmer::model::swimmer::Tangent;
+    use eelswimmer::model::swimmer::{Tangent, TangentOf};
     use eelswimmer::{GaitInputs, Params, Swimmer};
     let params = Params::default();
     let swimmer = Swimmer::new(params.clone(), GaitInputs::default()).unwrap();
@@ -590,6 +590,7 @@ fn dual_evaluation_cost_in_plain_evaluations() {
             &u,
             &seed,
             &[0.0; eelswimmer::model::gait::N_FILTERS],
+            TangentOf::Derivatives,
         ));
     }
     let dual = start.elapsed().as_secs_f64() / n as f64;

@@ -15,7 +15,7 @@ use crate::model::dynamics::state;
 use crate::model::gait::{self, N_FILTERS};
 use crate::model::outputs::Outputs;
 use crate::model::params::GaitInputs;
-use crate::model::swimmer::{Tangent, TangentEvaluation};
+use crate::model::swimmer::{Tangent, TangentEvaluation, TangentOf};
 use crate::model::{Params, Swimmer};
 
 use super::variables::{self, Access, Causality, VarType, Variability};
@@ -264,16 +264,30 @@ pub fn directional_derivative(
         Some(t) if t.is_for(params) => t,
         slot => slot.insert(Tangent::new(params)),
     };
+    let wanted = if unknowns.iter().any(|u| matches!(u, Unknown::Output(_))) {
+        TangentOf::DerivativesAndOutputs
+    } else {
+        TangentOf::Derivatives
+    };
     let TangentEvaluation {
         derivative,
         outputs,
         ..
-    } = tangent.directional(swimmer.state(), &inputs.to_array(), &seed_y, &seed_u);
+    } = tangent.directional(
+        swimmer.state(),
+        &inputs.to_array(),
+        &seed_y,
+        &seed_u,
+        wanted,
+    );
     for (out, u) in sensitivity.iter_mut().zip(unknowns) {
         *out = match u {
             Unknown::Derivative(i) => derivative[i],
             Unknown::State(i) => seed_y[i],
-            Unknown::Output(get) => get(&outputs),
+            Unknown::Output(get) => outputs
+                .as_ref()
+                .map(get)
+                .ok_or("the outputs' tangents were not computed")?,
         };
     }
     Ok(())

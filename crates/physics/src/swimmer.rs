@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 mod exchange;
 
-pub use exchange::{SAMPLE_LEVEL, Tangent, TangentEvaluation, sample_index};
+pub use exchange::{SAMPLE_LEVEL, Tangent, TangentEvaluation, TangentOf, sample_index};
 
 use super::ModelError;
 use super::attitude::{Attitude, Unwrapped};

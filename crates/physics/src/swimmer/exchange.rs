@@ -65,8 +65,17 @@ pub struct TangentEvaluation {
     pub derivative: State,
     pub evaluation: Evaluation<f64>,
     /// The directional derivative of every output (0 for the cycle metrics,
-    /// which change only at events).
-    pub outputs: Outputs,
+    /// which change only at events); None when they were not asked for.
+    pub outputs: Option<Outputs>,
+}
+
+/// What a directional derivative is asked for besides the state derivative's
+/// tangent: the outputs' tangents cost about a tenth of a dual evaluation, which a
+/// Jacobian of the derivatives alone (a linearisation's A and B) need not pay.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TangentOf {
+    Derivatives,
+    DerivativesAndOutputs,
 }
 
 impl Tangent {
@@ -94,6 +103,7 @@ impl Tangent {
         u: &[f64; N_FILTERS],
         seed_y: &State,
         seed_u: &[f64; N_FILTERS],
+        wanted: TangentOf,
     ) -> TangentEvaluation {
         let yd: State<Dual64> = std::array::from_fn(|i| Dual64::new(y[i], seed_y[i]));
         let ud: [Dual64; N_FILTERS] = std::array::from_fn(|i| Dual64::new(u[i], seed_u[i]));
@@ -105,19 +115,22 @@ impl Tangent {
             self.dynamics
                 .evaluate_on_shape(&yd, &ud, &self.shape, &mut dyd)
         };
-        let head = Dynamics::head_state(&yd);
-        let kinetic_energy = self.dynamics.kinetic_energy();
-        let outputs = outputs_at(
-            &self.dynamics,
-            &yd,
-            &head,
-            &e,
-            kinetic_energy,
-            &constant_parts(),
-        );
+        let outputs = (wanted == TangentOf::DerivativesAndOutputs).then(|| {
+            let head = Dynamics::head_state(&yd);
+            let kinetic_energy = self.dynamics.kinetic_energy();
+            outputs_at(
+                &self.dynamics,
+                &yd,
+                &head,
+                &e,
+                kinetic_energy,
+                &constant_parts(),
+            )
+            .tangent()
+        });
         let v3 = |v: crate::math::Vec3<Dual64>| crate::math::Vec3::new(v.x.eps, v.y.eps, v.z.eps);
         TangentEvaluation {
-            outputs: outputs.tangent(),
+            outputs,
             derivative: std::array::from_fn(|i| dyd[i].eps),
             evaluation: Evaluation {
                 head_acceleration: v3(e.head_acceleration),
@@ -245,7 +258,13 @@ mod tests {
             seed[i] = 0.3 + 0.1 * k as f64;
         }
         assert!(!moves_shape(&seed, &[0.0; N_FILTERS]));
-        let lean = Tangent::new(&params).directional(&y, &u, &seed, &[0.0; N_FILTERS]);
+        let lean = Tangent::new(&params).directional(
+            &y,
+            &u,
+            &seed,
+            &[0.0; N_FILTERS],
+            TangentOf::Derivatives,
+        );
         let mut whole = Dynamics::<Dual64>::new(&params);
         let yd: State<Dual64> = std::array::from_fn(|i| Dual64::new(y[i], seed[i]));
         let ud: [Dual64; N_FILTERS] = std::array::from_fn(|i| Dual64::cst(u[i]));
@@ -260,6 +279,27 @@ mod tests {
             e.power_actuation.eps
         ));
         assert!(close(lean.evaluation.power_fluid, e.power_fluid.eps));
+        assert!(lean.derivative.iter().any(|d| *d != 0.0));
+    }
+
+    #[test]
+    fn a_tangent_without_the_outputs_has_the_same_derivative_bit_for_bit() {
+        let params = Params::default();
+        let inputs = crate::params::GaitInputs {
+            pitch_amplitude: 0.05,
+            ..Default::default()
+        };
+        let mut swimmer = Swimmer::new(params.clone(), inputs).unwrap();
+        swimmer.advance_to(0.9).unwrap();
+        let (y, u) = (*swimmer.state(), inputs.to_array());
+        let seed: State = std::array::from_fn(|i| 0.5 + 0.01 * i as f64);
+        let seed_u = [0.2; N_FILTERS];
+        let mut tangent = Tangent::new(&params);
+        let both = tangent.directional(&y, &u, &seed, &seed_u, TangentOf::DerivativesAndOutputs);
+        let lean = tangent.directional(&y, &u, &seed, &seed_u, TangentOf::Derivatives);
+        assert!(lean.outputs.is_none() && both.outputs.is_some());
+        let bits = |s: &State| s.map(f64::to_bits);
+        assert_eq!(bits(&lean.derivative), bits(&both.derivative));
         assert!(lean.derivative.iter().any(|d| *d != 0.0));
     }
 }
