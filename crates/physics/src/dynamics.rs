@@ -12,10 +12,13 @@ use super::gait::{self, GaitJets, N_FILTERS};
 use super::geometry::Geometry;
 use super::kinematics::{
     CellKinematics, HeadState, PointKinematics, Shape, TailTip, body_kinematics,
+    body_kinematics_in_plane,
 };
 use super::loads;
 use super::math::{Mat3, Quat, Real, Vec3, solve_spd6};
 use super::params::{GaitLaw, Params};
+
+mod in_plane;
 
 /// Layout of the state vector.
 pub mod state {
@@ -94,6 +97,9 @@ pub struct Workspace<T: Real = f64> {
     /// N and C at the nodes (C about r(X)), N and N m.
     pub internal_force: Vec<Vec3<T>>,
     pub internal_moment: Vec<Vec3<T>>,
+    /// The kinematics above are of a body that stays in its plane (`in_plane`):
+    /// every w along e3.
+    in_plane: bool,
 }
 
 impl<T: Real> Workspace<T> {
@@ -108,6 +114,7 @@ impl<T: Real> Workspace<T> {
             spin_load: vec![z; n],
             internal_force: vec![z; n + 1],
             internal_moment: vec![z; n + 1],
+            in_plane: false,
         }
     }
 }
@@ -184,6 +191,12 @@ pub struct Dynamics<T: Real = f64> {
     pub gravity: f64,
     /// delta: depth of the sections' mass centres below the backbone, m.
     pub ballast_offset: f64,
+    /// Every section displaces its own mass (rho pi a b = mu, exactly): the weight
+    /// and buoyancy cancel cell by cell.
+    neutral: bool,
+    /// Whether a body that stays in its plane takes the in-plane forms (always, but
+    /// in the test that compares them with the general ones).
+    in_plane_forms: bool,
     pub work: Workspace<T>,
 }
 
@@ -316,10 +329,13 @@ impl<T: Real> Dynamics<T> {
             params.solver.cells,
         );
         let resistance = Resistance::new(&params.fluid, &params.hydro);
+        let sections = Section::all(&geom);
         Dynamics {
+            neutral: sections.iter().all(|c| c.displaced - c.mu == 0.0),
+            in_plane_forms: true,
             work: Workspace::with_cells(geom.cells),
             friction: Friction::new(&resistance, &geom),
-            sections: Section::all(&geom),
+            sections,
             resistance,
             law: params.gait.law,
             time_constant: params.gait.time_constant,
@@ -392,9 +408,16 @@ impl<T: Real> Dynamics<T> {
     /// already in the workspace.
     fn body_kinematics(&mut self, y: &State<T>) -> HeadState<T> {
         let head = Self::head_state(y);
-        let current = Self::water(&head, y).current;
+        let water = Self::water(&head, y);
+        let planar = self.stays_in_plane(head.v0_head, head.w0_head, &water);
         let w = &mut self.work;
-        body_kinematics(&head, &w.shape, current, &mut w.cells, &mut w.nodes);
+        w.in_plane = planar;
+        let kinematics = if planar {
+            body_kinematics_in_plane
+        } else {
+            body_kinematics
+        };
+        kinematics(&head, &w.shape, water.current, &mut w.cells, &mut w.nodes);
         head
     }
 
@@ -449,25 +472,24 @@ impl<T: Real> Dynamics<T> {
     ) -> Evaluation<T> {
         let head = *head;
         let water = Self::water(&head, y);
+        let planar = self.stays_in_plane(head.v0_head, head.w0_head, &water);
         let tail = self.tail_load(&water);
         let nose = self.nose(&head, &water);
-        let system = self.assemble(&water, &nose, tail);
+        let system = if planar {
+            self.assemble_in_plane(&water, &nose, tail)
+        } else {
+            self.assemble(&water, &nose, tail)
+        };
         let q = solve_spd6(&system.m, &system.b).unwrap_or([T::cst(f64::NAN); 6]);
         let (acc, ang_acc) = (Vec3::new(q[0], q[1], q[2]), Vec3::new(q[3], q[4], q[5]));
         let nose_force = self.nose_force(&nose, acc);
-        let [fluid, gravity, kinetic] = self.complete_loads(acc, ang_acc, &water);
-        let w = &mut self.work;
-        loads::sweep_from_tail(
-            &self.geom,
-            &w.nodes,
-            &w.cells,
-            &w.net_load,
-            &w.spin_load,
-            tail,
-            &mut w.internal_force,
-            &mut w.internal_moment,
-        );
-        let power_actuation = loads::actuation_power(&w.shape, &w.internal_moment);
+        let ([fluid, gravity, kinetic], power_actuation) = if planar {
+            let powers = self.complete_loads_in_plane(acc, ang_acc.z, &water);
+            (powers, self.internal_loads_in_plane(tail))
+        } else {
+            let powers = self.complete_loads(acc, ang_acc, &water);
+            (powers, self.internal_loads(tail))
+        };
         let eval = Evaluation {
             head_acceleration: head.to_world(acc),
             head_angular_acceleration: head.to_world(ang_acc),
@@ -507,6 +529,23 @@ impl<T: Real> Dynamics<T> {
         }
         dy[state::ENERGY_FLUID] = e.power_fluid;
         dy[state::ENERGY_ACTUATION] = e.power_actuation;
+    }
+
+    /// The internal loads N and C by the sweep from the tail (spec-3d section 7) and
+    /// P_act, from the net loads of the evaluation in the workspace.
+    fn internal_loads(&mut self, tail: Vec3<T>) -> T {
+        let w = &mut self.work;
+        loads::sweep_from_tail(
+            &self.geom,
+            &w.nodes,
+            &w.cells,
+            &w.net_load,
+            &w.spin_load,
+            tail,
+            &mut w.internal_force,
+            &mut w.internal_moment,
+        );
+        loads::actuation_power(&w.shape, &w.internal_moment)
     }
 
     /// F_rT (spec-3d section 5), head-frame components; zero when switched off.
@@ -695,9 +734,12 @@ impl<T: Real> Dynamics<T> {
         let mut e = T::zero();
         for i in 0..g.cells {
             let k = &w.cells[i];
-            e = e
-                + k.point.vel.norm_squared() * g.mu[i]
-                + k.w.dot(inertia_times(&k.frame, g.j[i], k.w));
+            let spin = if w.in_plane {
+                k.w.z * (k.w.z * g.j[i][2])
+            } else {
+                k.w.dot(inertia_times(&k.frame, g.j[i], k.w))
+            };
+            e = e + k.point.vel.norm_squared() * g.mu[i] + spin;
         }
         e * (0.5 * g.h)
     }

@@ -102,6 +102,13 @@ impl<T: Real> Shape<T> {
         lift(&mut self.mid_spin, &plain.mid_spin, vec);
         lift(&mut self.mid_spin_rate, &plain.mid_spin_rate, vec);
         lift(&mut self.half_turn_rate, &plain.half_turn_rate, vec);
+        self.turns.planar = plain.turns.planar;
+    }
+
+    /// K2 is exactly zero in every cell, value and rates: the body lies in its head
+    /// frame's (t1, t2) plane, its frames are turns about e3 and its spins lie along e3.
+    pub fn is_planar(&self) -> bool {
+        self.turns.planar
     }
 
     /// Frames, spins and xi along the body (spec-3d section 4), from the strain
@@ -920,6 +927,63 @@ pub fn body_kinematics<T: Real>(
             spin: frame.tr_mul_vec(w),
             w,
             spin_acc_free: w0.cross(relative_spin) + frame.mul_vec(spin_rate),
+        };
+    }
+}
+
+/// [`body_kinematics`] of a planar shape ([`Shape::is_planar`]) whose head moves in
+/// that plane (v0 and the current with no third head-frame component, w0 along e3):
+/// every node and segment then stays in the plane and every spin lies along e3. The
+/// same values as the general forms (up to the sign of an exact zero) without their
+/// products by those zeros: w x u = (-(w u_y), w u_x) for u in the plane.
+pub fn body_kinematics_in_plane<T: Real>(
+    head: &HeadState<T>,
+    shape: &Shape<T>,
+    current: Vec3<T>,
+    cells: &mut [CellKinematics<T>],
+    nodes: &mut [PointKinematics<T>],
+) {
+    let zero = T::zero();
+    let (v0, w0) = ([head.v0_head.x, head.v0_head.y], head.w0_head.z);
+    let turn = |u: [T; 2]| [-(w0 * u[1]), w0 * u[0]];
+    let in_plane = |v: [T; 2]| Vec3::new(v[0], v[1], zero);
+    let xi = shape.xi.iter().zip(&shape.xi_rate).zip(&shape.xi_acc);
+    for (node, ((x, rate), acc)) in nodes.iter_mut().zip(xi) {
+        let (x, rate) = ([x.x, x.y], [rate.x, rate.y]);
+        let (wx, wr) = (turn(x), turn(rate));
+        let wwx = turn(wx);
+        let vel = std::array::from_fn(|j| v0[j] + wx[j] + rate[j]);
+        let acc_free = [wwx[0] + wr[0] * 2.0 + acc.x, wwx[1] + wr[1] * 2.0 + acc.y];
+        *node = PointKinematics {
+            d: in_plane(x),
+            vel: in_plane(vel),
+            acc_free: in_plane(acc_free),
+        };
+    }
+    let along_e3 = |v: T| Vec3::new(zero, zero, v);
+    let segments = shape
+        .mid_frame
+        .iter()
+        .zip(&shape.mid_spin)
+        .zip(&shape.mid_spin_rate)
+        .zip(nodes.windows(2));
+    for (cell, (((&frame, spin), spin_rate), ends)) in cells.iter_mut().zip(segments) {
+        let (a, b) = (&ends[0], &ends[1]);
+        let point = PointKinematics {
+            d: (a.d + b.d) * 0.5,
+            vel: (a.vel + b.vel) * 0.5,
+            acc_free: (a.acc_free + b.acc_free) * 0.5,
+        };
+        let (t1, t2) = (frame.c[0], frame.c[1]);
+        let (ux, uy) = (point.vel.x - current.x, point.vel.y - current.y);
+        let w = w0 + spin.z;
+        *cell = CellKinematics {
+            point,
+            frame,
+            v: Vec3::new(t1.x * ux + t1.y * uy, t2.x * ux + t2.y * uy, zero),
+            spin: along_e3(w),
+            w: along_e3(w),
+            spin_acc_free: along_e3(spin_rate.z),
         };
     }
 }

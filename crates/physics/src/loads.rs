@@ -44,6 +44,45 @@ pub fn sweep_from_tail<T: Real>(
     }
 }
 
+/// [`sweep_from_tail`] of a body in its plane (`dynamics::in_plane`): forces in the
+/// plane, moments along e3; the same values up to the sign of an exact zero.
+#[allow(clippy::too_many_arguments)]
+pub fn sweep_from_tail_in_plane<T: Real>(
+    geom: &Geometry,
+    nodes: &[PointKinematics<T>],
+    cells: &[CellKinematics<T>],
+    net_load: &[Vec3<T>],
+    spin_load: &[Vec3<T>],
+    tail_force: Vec3<T>,
+    internal_force: &mut [Vec3<T>],
+    internal_moment: &mut [Vec3<T>],
+) {
+    let (n, h, zero) = (geom.cells, geom.h, T::zero());
+    let (mut force, mut moment) = ([-tail_force.x, -tail_force.y], zero);
+    internal_force[n] = Vec3::new(force[0], force[1], zero);
+    internal_moment[n] = Vec3::zero();
+    let segments = nodes
+        .windows(2)
+        .zip(cells)
+        .zip(net_load.iter().zip(spin_load))
+        .zip(
+            internal_force[..n]
+                .iter_mut()
+                .zip(&mut internal_moment[..n]),
+        );
+    for (((ends, cell), (g, spin)), (force_out, moment_out)) in segments.rev() {
+        let (ra, rb, c) = (ends[0].d, ends[1].d, cell.point.d);
+        let arm = [rb.x - ra.x, rb.y - ra.y];
+        let lever = [c.x - ra.x, c.y - ra.y];
+        moment = moment
+            + (arm[0] * force[1] - arm[1] * force[0])
+            + ((lever[0] * g.y - lever[1] * g.x) + spin.z) * h;
+        force = [force[0] + g.x * h, force[1] + g.y * h];
+        *force_out = Vec3::new(force[0], force[1], zero);
+        *moment_out = Vec3::new(zero, zero, moment);
+    }
+}
+
 /// P_act: the power of the internal moments on the relative rotation of the
 /// segments at every node, sum over segments of C(X_i) . (R_mid omega_i) +
 /// C(X_i+1) . (R(X_i+1) omega_i), omega_i = J_r(theta_i) dtheta_i/dt the spin of each
@@ -60,6 +99,15 @@ pub fn actuation_power<T: Real>(shape: &Shape<T>, moment: &[Vec3<T>]) -> T {
         .zip(moment.windows(2));
     for (((&spin, mid), node), ends) in segments {
         p = p + ends[0].dot(mid.mul_vec(spin)) + ends[1].dot(node.mul_vec(spin));
+    }
+    p
+}
+
+/// [`actuation_power`] of a body in its plane: every spin and moment along e3.
+pub fn actuation_power_in_plane<T: Real>(shape: &Shape<T>, moment: &[Vec3<T>]) -> T {
+    let mut p = T::zero();
+    for (&spin, ends) in shape.half_turn_rate.iter().zip(moment.windows(2)) {
+        p = p + ends[0].z * spin.z + ends[1].z * spin.z;
     }
     p
 }

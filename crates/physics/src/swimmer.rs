@@ -77,10 +77,6 @@ pub struct Diagnostics {
     pub evaluation: Evaluation,
     /// KE, J.
     pub kinetic_energy: f64,
-    /// integral (mu r' + p) dX, N s.
-    pub impulse: Point,
-    /// integral [r x (mu r' + p) + R J R^T w + I_a w1 t1] dX about the origin, N m s.
-    pub angular_impulse: Point,
     /// N(0) from the sweep, N: must equal the nose loads F_rH + F_vH.
     pub internal_force_at_nose: Point,
     /// C(0) from the sweep, N m: must vanish.
@@ -136,8 +132,6 @@ impl Swimmer {
             diagnostics: Diagnostics {
                 evaluation: Evaluation::default(),
                 kinetic_energy: 0.0,
-                impulse: [0.0; 3],
-                angular_impulse: [0.0; 3],
                 internal_force_at_nose: [0.0; 3],
                 moment_at_nose: [0.0; 3],
                 head: Dynamics::head_state(&y),
@@ -255,6 +249,16 @@ impl Swimmer {
 
     pub fn diagnostics(&self) -> &Diagnostics {
         &self.diagnostics
+    }
+
+    /// The body's and the fluid's linear impulse integral (mu r' + p) dX, N s, and
+    /// their angular impulse integral [r x (mu r' + p) + R J R^T w + I_a w1 t1] dX
+    /// about the origin, N m s, world frame (spec-3d section 9.3), at the current
+    /// state: from the workspace, which holds the evaluation there. Computed when
+    /// asked rather than at every step, since only the verification reads them.
+    pub fn impulse(&self) -> (Point, Point) {
+        let (p, l) = self.dynamics.impulse(&self.diagnostics.head);
+        (p.to_array(), l.to_array())
     }
 
     /// Resolution indicators of the current shape and speed (docs/limits.md).
@@ -438,15 +442,12 @@ impl Swimmer {
     /// buffers the workspace still holds.
     fn observe(&mut self, evaluation: Evaluation) {
         let head = Dynamics::head_state(&self.y);
-        let (impulse, angular_impulse) = self.dynamics.impulse(&head);
         let w = &self.dynamics.work;
         let n = self.dynamics.geom.cells;
         let tail_frame = head.frame.mul_mat(&w.shape.node_frame[n]);
         self.diagnostics = Diagnostics {
             evaluation,
             kinetic_energy: self.dynamics.kinetic_energy(),
-            impulse: impulse.to_array(),
-            angular_impulse: angular_impulse.to_array(),
             internal_force_at_nose: head.to_world(w.internal_force[0]).to_array(),
             moment_at_nose: head.to_world(w.internal_moment[0]).to_array(),
             head,

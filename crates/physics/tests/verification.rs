@@ -145,19 +145,16 @@ fn conservative_params() -> Params {
 /// Largest drift over 10 s of linear and angular impulse, relative to their initial sizes.
 fn impulse_drift(params: Params) -> (f64, f64) {
     let mut s = Swimmer::new(params, GaitInputs::default()).unwrap();
-    let d0 = *s.diagnostics();
+    let (p0, l0) = s.impulse();
     let (mut dp, mut dl): (f64, f64) = (0.0, 0.0);
     for k in 1..=500 {
         s.advance_to(k as f64 * 0.02).unwrap();
-        let d = s.diagnostics();
-        let diff = sub(planar(d.impulse), planar(d0.impulse));
+        let (p, l) = s.impulse();
+        let diff = sub(planar(p), planar(p0));
         dp = dp.max(dot(diff, diff).sqrt());
-        dl = dl.max((d.angular_impulse[2] - d0.angular_impulse[2]).abs());
+        dl = dl.max((l[2] - l0[2]).abs());
     }
-    (
-        dp / dot(planar(d0.impulse), planar(d0.impulse)).sqrt(),
-        dl / d0.angular_impulse[2].abs(),
-    )
+    (dp / dot(planar(p0), planar(p0)).sqrt(), dl / l0[2].abs())
 }
 
 #[test]

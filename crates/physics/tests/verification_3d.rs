@@ -233,15 +233,15 @@ fn conservative(mut p: Params) -> Params {
 #[test]
 fn impulse_is_conserved_for_a_three_dimensional_gait_without_dissipation() {
     let mut s = Swimmer::new(conservative(Params::default()), helix_gait()).unwrap();
-    let d0 = *s.diagnostics();
+    let (p0, l0) = s.impulse();
     let (mut dp, mut dl): (f64, f64) = (0.0, 0.0);
     for k in 1..=250 {
         s.advance_to(k as f64 * 0.02).unwrap();
-        let d = s.diagnostics();
-        dp = dp.max(norm(sub(d.impulse, d0.impulse)));
-        dl = dl.max(norm(sub(d.angular_impulse, d0.angular_impulse)));
+        let (p, l) = s.impulse();
+        dp = dp.max(norm(sub(p, p0)));
+        dl = dl.max(norm(sub(l, l0)));
     }
-    let (dp, dl) = (dp / norm(d0.impulse), dl / norm(d0.angular_impulse));
+    let (dp, dl) = (dp / norm(p0), dl / norm(l0));
     println!("impulse drift over 5 s: linear {dp:e}, angular {dl:e} (relative)");
     // The integrator's relative tolerance is 1e-10: drift of that order.
     assert!(dp < 1e-8 && dl < 1e-8, "{dp} {dl}");
