@@ -70,7 +70,7 @@ impl Resistance {
     /// f_vt along t2 and t3 and the axial friction f_vl along t1 (spec-3d section 5),
     /// for the velocity v relative to the water, N/m; `friction` is the friction law
     /// resolved for this swimmer's cells ([`Friction::new`]).
-    #[inline]
+    #[inline(always)]
     pub fn cell_viscous_force<T: Real>(
         &self,
         friction: &Friction,
@@ -190,11 +190,11 @@ impl Friction {
         if x_tr >= c.xb {
             speed.sqrt() * c.laminar
         } else if x_tr <= c.xa {
-            speed.powf(0.8) * c.turbulent
+            speed.four_fifths_power() * c.turbulent
         } else {
             // sqrt(x_tr |v|) = sqrt(Re_tr nu) and (x_tr |v|)^(4/5) = (Re_tr nu)^(4/5).
             (-(speed.sqrt() * c.sqrt_a) + self.re_nu_sqrt) * self.laminar
-                + (speed.powf(0.8) * c.pow45_b - self.re_nu_pow45) * self.turbulent
+                + (speed.four_fifths_power() * c.pow45_b - self.re_nu_pow45) * self.turbulent
         }
     }
 }

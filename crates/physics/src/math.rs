@@ -41,6 +41,8 @@ pub trait Real:
     fn exp(self) -> Self;
     /// self^p for self > 0.
     fn powf(self, p: f64) -> Self;
+    /// self^(4/5) for self > 0 ([`four_fifths_power`]).
+    fn four_fifths_power(self) -> Self;
     fn is_finite(self) -> bool;
     /// Exactly zero, derivative included: a term it multiplies may be left out.
     fn is_zero(self) -> bool;
@@ -95,6 +97,10 @@ impl Real for f64 {
         libm::pow(self, p)
     }
     #[inline]
+    fn four_fifths_power(self) -> Self {
+        four_fifths_power(self).0
+    }
+    #[inline]
     fn is_finite(self) -> bool {
         f64::is_finite(self)
     }
@@ -147,6 +153,11 @@ impl Real for Dual64 {
     fn powf(self, p: f64) -> Self {
         let v = libm::pow(self.re, p);
         Dual64::new(v, p * v / self.re * self.eps)
+    }
+    #[inline]
+    fn four_fifths_power(self) -> Self {
+        let (v, inverse_fifth_root) = four_fifths_power(self.re);
+        Dual64::new(v, 0.8 * inverse_fifth_root * self.eps)
     }
     #[inline]
     fn is_finite(self) -> bool {
@@ -463,6 +474,31 @@ impl Quat<f64> {
     }
 }
 
+/// x^(4/5) and x^(-1/5) for x > 0, the powers of |v1| in the turbulent friction law
+/// (spec section 5), within a few ulps of `libm::pow(x, 0.8)` at swimming speeds (and
+/// closer to 4/5 far from 1, where pow's 0.8, not quite 4/5, shows). The inverse fifth
+/// root by division-free Newton steps r <- r + r (1 - x r^5) / 5 from an estimate read
+/// off x's bits (the exponent divided by -5, as cbrt's classic estimate divides it by
+/// 3), then x^(4/5) = x r. Each step leaves about 3 times the square of the relative
+/// error, so five take the estimate's (under 10 %) below 1e-16. Pure IEEE arithmetic
+/// (the same bits on every platform) in about 45 operations and no division, against
+/// pow's general algorithm; subnormal, infinite or NaN x go to `libm::pow`.
+#[inline]
+pub fn four_fifths_power(x: f64) -> (f64, f64) {
+    if !(f64::MIN_POSITIVE..f64::INFINITY).contains(&x) {
+        return (libm::pow(x, 0.8), libm::pow(x, -0.2));
+    }
+    /// The bits of 1.0 times 6/5: bits(r) = 6/5 bits(1) - bits(x)/5 maps 1 to 1.
+    const ESTIMATE: u64 = (1023u64 << 52) / 5 * 6;
+    let mut r = f64::from_bits(ESTIMATE - x.to_bits() / 5);
+    for _ in 0..5 {
+        let r2 = r * r;
+        let r5 = r2 * r2 * r;
+        r = r + r * (1.0 - x * r5) * 0.2;
+    }
+    (x * r, r)
+}
+
 /// Solves M x = b for a symmetric positive definite 6x6 M (only its lower
 /// triangle is read) by Cholesky; None when M is not positive definite (a
 /// non-finite state).
@@ -513,6 +549,50 @@ pub fn solve_spd6<T: Real>(m: &[[T; 6]; 6], b: &[T; 6]) -> Option<[T; 6]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Distance in units in the last place.
+    fn ulps(a: f64, b: f64) -> u64 {
+        a.to_bits().abs_diff(b.to_bits())
+    }
+
+    /// Within a few ulps of pow(x, 0.8) at the speeds of swimming, and as close as
+    /// 0.8's own rounding (0.8 - 4/5 = 4.4e-17 moves pow(x, 0.8) by 4.4e-17 ln x
+    /// relative) anywhere: the root solves r^5 x = 1, pow does not quite.
+    #[test]
+    fn four_fifths_power_is_pows_to_a_few_ulps() {
+        let (mut worst, mut worst_root) = (0, 0);
+        let mut x: f64 = 1e-4;
+        while x < 1e4 {
+            for m in 0..97 {
+                let v = x * (1.0 + m as f64 / 97.0);
+                let (p, r) = four_fifths_power(v);
+                worst = worst.max(ulps(p, libm::pow(v, 0.8)));
+                worst_root = worst_root.max(ulps(r, libm::pow(v, -0.2)));
+            }
+            x *= 1.37;
+        }
+        assert!(
+            worst <= 6 && worst_root <= 4,
+            "{worst} and {worst_root} ulps"
+        );
+        let mut x: f64 = 1e-300;
+        while x < 1e300 {
+            let (p, pow) = (four_fifths_power(x).0, libm::pow(x, 0.8));
+            let allowed = 1e-15 + 4.5e-17 * x.ln().abs();
+            assert!(
+                (p / pow - 1.0).abs() < allowed,
+                "{x:e}: {p:e} against {pow:e}"
+            );
+            x *= 1.37;
+        }
+        assert_eq!(four_fifths_power(1.0), (1.0, 1.0));
+        assert_eq!(four_fifths_power(32.0), (16.0, 0.5));
+        assert_eq!(four_fifths_power(1.0 / 1024.0), (1.0 / 256.0, 4.0));
+        let tiny = 1e-310;
+        assert_eq!(four_fifths_power(tiny).0, libm::pow(tiny, 0.8));
+        let d = Dual64::new(0.7, 1.0).four_fifths_power();
+        assert!((d.eps - 0.8 * libm::pow(0.7, -0.2)).abs() < 1e-15);
+    }
 
     #[test]
     fn quaternion_matrix_is_a_rotation_and_composes() {
