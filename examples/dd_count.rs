@@ -10,9 +10,10 @@
 //!
 //! Each counted function runs [`REPS`] evaluations at the same state of the helix gait
 //! (both bending planes, N = 100; mid-swim at t = 5 s, or at the straight start with
-//! `dd_count 0`): plain right-hand sides, and dual
+//! `dd_count 0`; the paper's planar gait with `EEL_GAIT=planar`): plain right-hand sides, and dual
 //! evaluations (`Tangent::directional`) seeded on every state at once, on one head
-//! state (V0_x), on one shape state (the phase) and on one input (the yaw amplitude).
+//! state (V0_x), on one shape state (the phase), on one input (the yaw amplitude), and
+//! on each state alone in turn (a linearisation's columns).
 //! The ratio is the inclusive count of a dual function over that of `plain`.
 use std::hint::black_box;
 
@@ -21,8 +22,9 @@ use eelswimmer::model::gait::{self, N_FILTERS};
 use eelswimmer::model::swimmer::{Tangent, TangentOf};
 use eelswimmer::{GaitInputs, Params, Swimmer};
 
-/// Evaluations per counted function.
-const REPS: usize = 200;
+/// Evaluations per counted function: three per state, so that one Jacobian column
+/// per state, three times over ([`dual_each_state_alone`]), is as many evaluations.
+const REPS: usize = 3 * state::LEN;
 
 struct Point {
     params: Params,
@@ -71,6 +73,26 @@ fn dual_phase(p: &Point) {
     dual(p, &seed, &[0.0; N_FILTERS]);
 }
 
+/// A linearisation's columns: each state seeded alone, three times over. At a planar
+/// state the in-plane columns keep the body in its plane (`dynamics::in_plane`).
+#[inline(never)]
+fn dual_each_state_alone(p: &Point) {
+    let mut tangent = Tangent::new(&p.params);
+    for i in 0..state::LEN {
+        let mut seed = [0.0; state::LEN];
+        seed[i] = 1.0;
+        for _ in 0..REPS / state::LEN {
+            black_box(tangent.directional(
+                black_box(&p.y),
+                &p.u,
+                &seed,
+                &[0.0; N_FILTERS],
+                TangentOf::DerivativesAndOutputs,
+            ));
+        }
+    }
+}
+
 #[inline(never)]
 fn dual_amplitude_input(p: &Point) {
     let mut seed = [0.0; N_FILTERS];
@@ -80,10 +102,13 @@ fn dual_amplitude_input(p: &Point) {
 
 fn main() {
     let params = Params::default();
-    let inputs = GaitInputs {
-        pitch_amplitude: 0.08,
-        pitch_phase: std::f64::consts::FRAC_PI_2,
-        ..GaitInputs::default()
+    let inputs = match std::env::var("EEL_GAIT").as_deref() {
+        Ok("planar") => GaitInputs::default(),
+        _ => GaitInputs {
+            pitch_amplitude: 0.08,
+            pitch_phase: std::f64::consts::FRAC_PI_2,
+            ..GaitInputs::default()
+        },
     };
     let time = std::env::args()
         .nth(1)
@@ -100,5 +125,6 @@ fn main() {
     dual_head_velocity(&p);
     dual_phase(&p);
     dual_amplitude_input(&p);
+    dual_each_state_alone(&p);
     println!("{REPS} evaluations per function at t = {time} s");
 }
