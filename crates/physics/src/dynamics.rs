@@ -472,7 +472,8 @@ impl<T: Real> Dynamics<T> {
     ) -> Evaluation<T> {
         let head = *head;
         let water = Self::water(&head, y);
-        let planar = self.stays_in_plane(head.v0_head, head.w0_head, &water);
+        // Decided with the kinematics, which this evaluation's loads read.
+        let planar = self.work.in_plane;
         let tail = self.tail_load(&water);
         let nose = self.nose(&head, &water);
         let system = if planar {
@@ -672,12 +673,16 @@ impl<T: Real> Dynamics<T> {
         // Head axial added mass M_a1 t1(0) t1(0)^T; t1(0) = e1 in the head frame.
         let ma1 = self.geom.ma1_head;
         sys.m[0][0] = sys.m[0][0] + ma1;
-        let nose_free = -(nose.dv1_free * ma1) + self.resistance.nose_drag(&self.geom, nose.v.x);
-        let lin = b_lin * h + tail + Vec3::new(nose_free, T::zero(), T::zero());
+        let lin = b_lin * h + tail + Vec3::new(self.nose_free_load(nose), T::zero(), T::zero());
         let tail_arm = self.work.nodes[self.geom.cells].d;
         let ang = b_ang * h + tail_arm.cross(tail);
         sys.b = [lin.x, lin.y, lin.z, ang.x, ang.y, ang.z];
         sys
+    }
+
+    /// The nose's axial load without its dV0/dt part: -M_a1 dv1_free + F_vH, N.
+    fn nose_free_load(&self, nose: &Nose<T>) -> T {
+        -(nose.dv1_free * self.geom.ma1_head) + self.resistance.nose_drag(&self.geom, nose.v.x)
     }
 
     /// The whole fluid loads and the net loads of every cell from r'' and dw/dt,

@@ -41,7 +41,7 @@ pub trait Real:
     fn exp(self) -> Self;
     /// self^p for self > 0.
     fn powf(self, p: f64) -> Self;
-    /// self^(4/5) for self > 0 ([`four_fifths_power`]).
+    /// self^(4/5) for self > 0 ([`four_fifths_and_inverse_fifth_root`]).
     fn four_fifths_power(self) -> Self;
     fn is_finite(self) -> bool;
     /// Exactly zero, derivative included: a term it multiplies may be left out.
@@ -98,7 +98,7 @@ impl Real for f64 {
     }
     #[inline]
     fn four_fifths_power(self) -> Self {
-        four_fifths_power(self).0
+        four_fifths_and_inverse_fifth_root(self).0
     }
     #[inline]
     fn is_finite(self) -> bool {
@@ -156,7 +156,7 @@ impl Real for Dual64 {
     }
     #[inline]
     fn four_fifths_power(self) -> Self {
-        let (v, inverse_fifth_root) = four_fifths_power(self.re);
+        let (v, inverse_fifth_root) = four_fifths_and_inverse_fifth_root(self.re);
         Dual64::new(v, 0.8 * inverse_fifth_root * self.eps)
     }
     #[inline]
@@ -475,8 +475,9 @@ impl Quat<f64> {
 }
 
 /// x^(4/5) and x^(-1/5) for x > 0, the powers of |v1| in the turbulent friction law
-/// (spec section 5), within a few ulps of `libm::pow(x, 0.8)` at swimming speeds (and
-/// closer to 4/5 far from 1, where pow's 0.8, not quite 4/5, shows). The inverse fifth
+/// (spec section 5), within 2 ulps of the exact x^(4/5) and within a few of
+/// `libm::pow(x, 0.8)` at swimming speeds (far from 1, pow's 0.8, which is not quite
+/// 4/5, shows). The inverse fifth
 /// root by division-free Newton steps r <- r + r (1 - x r^5) / 5 from an estimate read
 /// off x's bits (the exponent divided by -5, as cbrt's classic estimate divides it by
 /// 3), then x^(4/5) = x r. Each step leaves about 3 times the square of the relative
@@ -484,7 +485,7 @@ impl Quat<f64> {
 /// (the same bits on every platform) in about 45 operations and no division, against
 /// pow's general algorithm; subnormal, infinite or NaN x go to `libm::pow`.
 #[inline]
-pub fn four_fifths_power(x: f64) -> (f64, f64) {
+pub fn four_fifths_and_inverse_fifth_root(x: f64) -> (f64, f64) {
     if !(f64::MIN_POSITIVE..f64::INFINITY).contains(&x) {
         return (libm::pow(x, 0.8), libm::pow(x, -0.2));
     }
@@ -565,7 +566,7 @@ mod tests {
         while x < 1e4 {
             for m in 0..97 {
                 let v = x * (1.0 + m as f64 / 97.0);
-                let (p, r) = four_fifths_power(v);
+                let (p, r) = four_fifths_and_inverse_fifth_root(v);
                 worst = worst.max(ulps(p, libm::pow(v, 0.8)));
                 worst_root = worst_root.max(ulps(r, libm::pow(v, -0.2)));
             }
@@ -577,7 +578,7 @@ mod tests {
         );
         let mut x: f64 = 1e-300;
         while x < 1e300 {
-            let (p, pow) = (four_fifths_power(x).0, libm::pow(x, 0.8));
+            let (p, pow) = (four_fifths_and_inverse_fifth_root(x).0, libm::pow(x, 0.8));
             let allowed = 1e-15 + 4.5e-17 * x.ln().abs();
             assert!(
                 (p / pow - 1.0).abs() < allowed,
@@ -585,13 +586,45 @@ mod tests {
             );
             x *= 1.37;
         }
-        assert_eq!(four_fifths_power(1.0), (1.0, 1.0));
-        assert_eq!(four_fifths_power(32.0), (16.0, 0.5));
-        assert_eq!(four_fifths_power(1.0 / 1024.0), (1.0 / 256.0, 4.0));
+        assert_eq!(four_fifths_and_inverse_fifth_root(1.0), (1.0, 1.0));
+        assert_eq!(four_fifths_and_inverse_fifth_root(32.0), (16.0, 0.5));
+        assert_eq!(
+            four_fifths_and_inverse_fifth_root(1.0 / 1024.0),
+            (1.0 / 256.0, 4.0)
+        );
         let tiny = 1e-310;
-        assert_eq!(four_fifths_power(tiny).0, libm::pow(tiny, 0.8));
+        assert_eq!(
+            four_fifths_and_inverse_fifth_root(tiny).0,
+            libm::pow(tiny, 0.8)
+        );
         let d = Dual64::new(0.7, 1.0).four_fifths_power();
         assert!((d.eps - 0.8 * libm::pow(0.7, -0.2)).abs() < 1e-15);
+    }
+
+    /// Exact fifth powers, at several scales: (k 2^-e)^5 -> (k 2^-e)^4 to 2 ulps, and
+    /// the inverse root 1 / (k 2^-e) to 2 ulps; outside (0, inf), pow's answers.
+    #[test]
+    fn four_fifths_power_of_an_exact_fifth_power_is_its_fourth_power() {
+        for e in [-40, -10, 0, 10, 40] {
+            let scale = 2f64.powi(e);
+            for k in 1..=1500u64 {
+                let root = k as f64 * scale;
+                let (p, r) = four_fifths_and_inverse_fifth_root((k.pow(5) as f64) * scale.powi(5));
+                assert!(
+                    ulps(p, (k.pow(4) as f64) * scale.powi(4)) <= 2,
+                    "k = {k}, 2^{e}"
+                );
+                assert!(ulps(r, 1.0 / root) <= 2, "k = {k}, 2^{e}: {r:e}");
+            }
+        }
+        for x in [0.0, -0.5, f64::INFINITY, f64::NAN] {
+            let (p, r) = four_fifths_and_inverse_fifth_root(x);
+            let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+            assert!(
+                same(p, libm::pow(x, 0.8)) && same(r, libm::pow(x, -0.2)),
+                "{x}"
+            );
+        }
     }
 
     #[test]

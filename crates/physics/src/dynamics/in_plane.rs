@@ -15,13 +15,15 @@ use super::super::loads;
 use super::super::math::{Real, Vec3};
 use super::{CellLoads, Dynamics, Nose, System, Water};
 
-/// The in-plane entries of the blocks summed over the segments (before the
-/// factor h): of Mc's sum (xx, yx, yy), of Mc hat(d)'s rows 1 and 2 (their third
-/// components), and of the angular block (zz).
+/// The in-plane entries of the system's sums over the segments, before the factor h.
 struct PlaneBlocks<T: Real> {
+    /// The sum of Mc: (xx, yx, yy), kg/m.
     lin: [T; 3],
+    /// The third components of the rows x and y of the sum of Mc hat(d), kg.
     cross_z: [T; 2],
+    /// The angular block's zz entry, kg m.
     ang_zz: T,
+    /// b's linear (x, y) and angular (z) rows, N/m and N.
     b_lin: [T; 2],
     b_ang_z: T,
 }
@@ -134,9 +136,8 @@ impl<T: Real> Dynamics<T> {
         sys.m[5][0] = -(sum.cross_z[0] * h);
         sys.m[5][1] = -(sum.cross_z[1] * h);
         sys.m[5][5] = sum.ang_zz * h;
-        let nose_free = -(nose.dv1_free * ma1) + self.resistance.nose_drag(&self.geom, nose.v.x);
         let tail_arm = self.work.nodes[self.geom.cells].d;
-        sys.b[0] = sum.b_lin[0] * h + tail.x + nose_free;
+        sys.b[0] = sum.b_lin[0] * h + tail.x + self.nose_free_load(nose);
         sys.b[1] = sum.b_lin[1] * h + tail.y;
         sys.b[5] = sum.b_ang_z * h + (tail_arm.x * tail.y - tail_arm.y * tail.x);
         sys
@@ -206,8 +207,8 @@ mod tests {
     use num_dual::Dual64;
 
     use super::super::{Dynamics, Evaluation, State, state};
-    use crate::gait::{CURRENT, N_FILTERS};
-    use crate::math::{Real, Vec3};
+    use crate::gait::{AMPLITUDE, CURRENT, N_FILTERS};
+    use crate::math::{Quat, Real, Vec3};
     use crate::params::{GaitInputs, Params};
     use crate::swimmer::Swimmer;
 
@@ -218,9 +219,18 @@ mod tests {
         (*swimmer.state(), inputs.to_array())
     }
 
+    /// The head turned upside down about a horizontal axis (exactly: R = 2 a a^T - I
+    /// with a = (cos, sin, 0)), its velocity and spin kept: still in its plane.
+    fn upside_down(mut y: State) -> State {
+        let q = [0.0, 0.6, 0.8, 0.0];
+        y[state::ORIENTATION..state::ORIENTATION + 4].copy_from_slice(&q);
+        y
+    }
+
     /// Planar bodies in every case the in-plane forms cover: still water, a steady and
-    /// an accelerating current in the plane, a turn, gravity on a neutral body and a
-    /// heavy body without gravity.
+    /// an accelerating current in the plane, a turn, turbulent friction along the tail,
+    /// cells bent beyond the short series, no tail force, a heavy body without gravity
+    /// and a neutral one upside down under gravity.
     fn planar_points() -> Vec<(&'static str, Params, State, [f64; N_FILTERS])> {
         let default = Params::default();
         let turning = GaitInputs {
@@ -232,8 +242,16 @@ mod tests {
         let mut weightless = Params::default();
         weightless.fluid.gravity = 0.0;
         weightless.body.density = 1100.0;
+        let mut coarse = Params::default();
+        coarse.solver.cells = 20;
+        let tight_turn = GaitInputs {
+            turn_curvature: 6.0,
+            ..GaitInputs::default()
+        };
+        let mut no_tail_force = Params::default();
+        no_tail_force.hydro.tail_force = false;
         let mut points = vec![];
-        for t in [0.37, 2.3] {
+        for t in [0.37, 2.3, 6.0] {
             let (y, u) = point(&default, GaitInputs::default(), t);
             points.push(("paper gait", default.clone(), y, u));
         }
@@ -243,13 +261,20 @@ mod tests {
         accelerating[state::FILTER_RATE + CURRENT] = 0.3;
         accelerating[state::FILTER_RATE + CURRENT + 1] = -0.2;
         points.push(("accelerating current", default.clone(), accelerating, u));
+        let (y, u) = point(&coarse, tight_turn, 1.2);
+        points.push(("cells bent beyond the short series", coarse, y, u));
+        let (y, u) = point(&no_tail_force, GaitInputs::default(), 1.3);
+        points.push(("no tail force", no_tail_force, y, u));
         let (y, u) = point(&weightless, GaitInputs::default(), 1.1);
         points.push(("heavy body, no gravity", weightless, y, u));
+        let (y, u) = point(&default, GaitInputs::default(), 1.9);
+        points.push(("upside down", default.clone(), upside_down(y), u));
         points
     }
 
-    /// The evaluation, its derivative and the workspace's per-cell results, by the
-    /// in-plane forms or by the general ones.
+    /// The evaluation, its derivative and everything read from the workspace after
+    /// it (per-cell kinematics and loads, the kinetic energy, the impulse, the centre
+    /// of mass), by the in-plane forms or by the general ones.
     fn evaluate<T: Real>(
         dynamics: &mut Dynamics<T>,
         in_plane: bool,
@@ -259,16 +284,21 @@ mod tests {
         dynamics.in_plane_forms = in_plane;
         let mut dy = [T::zero(); state::LEN];
         let e = dynamics.evaluate(y, u, &mut dy);
+        assert_eq!(dynamics.work.in_plane, in_plane, "the forms asked for");
+        let head = Dynamics::head_state(y);
+        let (p, l) = dynamics.impulse(&head);
+        let (kinetic, zero) = (dynamics.kinetic_energy(), T::zero());
+        let mut read = vec![p, l, dynamics.centre_of_mass_offset(&head)];
+        read.push(Vec3::new(kinetic, zero, zero));
         let w = &dynamics.work;
-        let mut cells: Vec<Vec3<T>> = vec![];
         for k in &w.cells {
-            cells.extend([k.point.d, k.point.vel, k.point.acc_free, k.v, k.spin, k.w]);
-            cells.push(k.spin_acc_free);
+            read.extend([k.point.d, k.point.vel, k.point.acc_free, k.v, k.spin, k.w]);
+            read.push(k.spin_acc_free);
         }
-        cells.extend(w.nodes.iter().flat_map(|p| [p.d, p.vel, p.acc_free]));
-        cells.extend(w.net_load.iter().chain(&w.spin_load));
-        cells.extend(w.internal_force.iter().chain(&w.internal_moment));
-        (dy, e, cells)
+        read.extend(w.nodes.iter().flat_map(|p| [p.d, p.vel, p.acc_free]));
+        read.extend(w.net_load.iter().chain(&w.spin_load));
+        read.extend(w.internal_force.iter().chain(&w.internal_moment));
+        (dy, e, read)
     }
 
     fn evaluation_numbers<T: Real>(e: &Evaluation<T>) -> Vec<T> {
@@ -305,49 +335,48 @@ mod tests {
     fn the_in_plane_forms_give_the_general_forms_values_bit_for_bit() {
         for (name, params, y, u) in planar_points() {
             let mut dynamics = Dynamics::<f64>::new(&params);
-            let (dy_p, e_p, cells_p) = evaluate(&mut dynamics, true, &y, &u);
-            assert!(dynamics.work.shape.is_planar(), "{name}");
-            let (dy_g, e_g, cells_g) = evaluate(&mut dynamics, false, &y, &u);
+            let (dy_p, e_p, read_p) = evaluate(&mut dynamics, true, &y, &u);
+            let (dy_g, e_g, read_g) = evaluate(&mut dynamics, false, &y, &u);
             assert_same(name, &dy_p, &dy_g);
             assert_same(name, &evaluation_numbers(&e_p), &evaluation_numbers(&e_g));
-            assert_same(name, &flat(&cells_p), &flat(&cells_g));
+            assert_same(name, &flat(&read_p), &flat(&read_g));
         }
     }
 
     /// Over dual numbers too, for a seed that keeps the body in its plane (the
-    /// in-plane head states and the phase); a seed out of the plane takes the
-    /// general forms.
+    /// in-plane head states, the phase, the in-plane current's filters and one
+    /// input); a seed out of the plane takes the general forms. The orientation is
+    /// seeded on the quaternion's two non-zero components, (w, z) upright and (x, y)
+    /// upside down: turns about the vertical, and the norm.
     #[test]
     fn dual_numbers_in_the_plane_take_the_in_plane_forms_to_the_bit() {
         let in_plane_seed = [
             state::POSITION,
             state::POSITION + 1,
-            state::ORIENTATION,
-            state::ORIENTATION + 3,
             state::VELOCITY,
             state::VELOCITY + 1,
             state::ANGULAR_VELOCITY + 2,
             state::PHASE,
+            state::FILTER + CURRENT,
+            state::FILTER_RATE + CURRENT + 1,
         ];
         for (name, params, y, u) in planar_points() {
             let seeded = |out_of_plane: bool| -> State<Dual64> {
                 std::array::from_fn(|i| {
-                    let moved =
-                        in_plane_seed.contains(&i) || (out_of_plane && i == state::VELOCITY + 2);
+                    let turn =
+                        (state::ORIENTATION..state::ORIENTATION + 4).contains(&i) && y[i] != 0.0;
+                    let moved = in_plane_seed.contains(&i)
+                        || turn
+                        || (out_of_plane && i == state::VELOCITY + 2);
                     Dual64::new(y[i], if moved { 0.3 + 0.01 * i as f64 } else { 0.0 })
                 })
             };
-            let ud: [Dual64; N_FILTERS] = std::array::from_fn(|k| Dual64::from(u[k]));
+            let ud: [Dual64; N_FILTERS] =
+                std::array::from_fn(|k| Dual64::new(u[k], if k == AMPLITUDE { 0.7 } else { 0.0 }));
             let mut dynamics = Dynamics::<Dual64>::new(&params);
             let yd = seeded(false);
-            let (dy_p, e_p, cells_p) = evaluate(&mut dynamics, true, &yd, &ud);
-            let head = Dynamics::head_state(&yd);
-            let water = Dynamics::water(&head, &yd);
-            assert!(
-                dynamics.stays_in_plane(head.v0_head, head.w0_head, &water),
-                "{name}"
-            );
-            let (dy_g, e_g, cells_g) = evaluate(&mut dynamics, false, &yd, &ud);
+            let (dy_p, e_p, read_p) = evaluate(&mut dynamics, true, &yd, &ud);
+            let (dy_g, e_g, read_g) = evaluate(&mut dynamics, false, &yd, &ud);
             for part in [|d: Dual64| d.re, |d: Dual64| d.eps] {
                 let numbers = |v: &[Dual64]| v.iter().map(|d| part(*d)).collect::<Vec<f64>>();
                 let vectors = |v: &[Vec3<Dual64>]| {
@@ -359,38 +388,109 @@ mod tests {
                 assert_same(name, &numbers(&dy_p), &numbers(&dy_g));
                 let (ep, eg) = (evaluation_numbers(&e_p), evaluation_numbers(&e_g));
                 assert_same(name, &numbers(&ep), &numbers(&eg));
-                assert_same(name, &vectors(&cells_p), &vectors(&cells_g));
+                assert_same(name, &vectors(&read_p), &vectors(&read_g));
             }
-            let out = seeded(true);
             dynamics.in_plane_forms = true;
-            let head = Dynamics::head_state(&out);
-            let water = Dynamics::water(&head, &out);
-            assert!(
-                !dynamics.stays_in_plane(head.v0_head, head.w0_head, &water),
-                "{name}"
-            );
+            let mut dy = [Dual64::from(0.0); state::LEN];
+            dynamics.evaluate(&seeded(true), &ud, &mut dy);
+            assert!(!dynamics.work.in_plane, "{name}: V0_z seeded");
         }
     }
 
+    /// Whether the state y of `params` may take the in-plane forms.
+    fn stays_in_plane(params: &Params, y: &State, u: &[f64; N_FILTERS]) -> bool {
+        let mut dynamics = Dynamics::<f64>::new(params);
+        dynamics.evaluate(y, u, &mut [0.0; state::LEN]);
+        dynamics.work.in_plane
+    }
+
+    /// Each way out of the plane, one at a time, from a planar state (head-frame
+    /// components, as the predicate reads them); and the planar body with g = 0, or
+    /// neutral but rolled under gravity.
     #[test]
-    fn a_body_out_of_its_plane_takes_the_general_forms() {
+    fn every_way_out_of_the_plane_takes_the_general_forms() {
         let params = Params::default();
+        let (y, u) = point(&params, GaitInputs::default(), 0.8);
+        assert!(stays_in_plane(&params, &y, &u));
+        let mut dynamics = Dynamics::<f64>::new(&params);
+        dynamics.kinematics(&y, &u);
+        let head = Dynamics::head_state(&y);
+        let (v0, w0) = (head.v0_head, head.w0_head);
+        let water = || Dynamics::water(&head, &y);
+        assert!(dynamics.stays_in_plane(v0, w0, &water()));
+        let out_of_plane = [
+            (
+                "vertical velocity",
+                Vec3::new(v0.x, v0.y, 1e-3),
+                w0,
+                water(),
+            ),
+            ("roll rate", v0, Vec3::new(1e-3, 0.0, w0.z), water()),
+            ("pitch rate", v0, Vec3::new(0.0, 1e-3, w0.z), water()),
+        ];
+        for (what, v0, w0, water) in out_of_plane {
+            assert!(!dynamics.stays_in_plane(v0, w0, &water), "{what}");
+        }
+        let mut current = water();
+        current.current.z = 1e-3;
+        assert!(
+            !dynamics.stays_in_plane(v0, w0, &current),
+            "vertical current"
+        );
+        let mut rate = water();
+        rate.current_rate.z = 1e-3;
+        assert!(
+            !dynamics.stays_in_plane(v0, w0, &rate),
+            "vertical current rate"
+        );
+        let mut moved = y;
+        moved[state::FILTER + CURRENT + 2] = 1e-3;
+        assert!(
+            !stays_in_plane(&params, &moved, &u),
+            "a current's vertical filter"
+        );
+        let mut heavy = Params::default();
+        heavy.body.density = 1100.0;
+        assert!(!stays_in_plane(&heavy, &y, &u), "a heavy body sinks");
+        heavy.fluid.gravity = 0.0;
+        assert!(stays_in_plane(&heavy, &y, &u), "unless there is no gravity");
+        let mut rolled = y;
+        let roll = Quat::from_axis_angle([1.0, 0.0, 0.0], 0.2);
+        rolled[state::ORIENTATION..state::ORIENTATION + 4].copy_from_slice(&roll.to_array());
+        assert!(
+            !stays_in_plane(&params, &rolled, &u),
+            "the ballast's couple"
+        );
         let helix = GaitInputs {
             pitch_amplitude: 0.08,
             ..GaitInputs::default()
         };
-        let mut dynamics = Dynamics::<f64>::new(&params);
         let (y, u) = point(&params, helix, 0.8);
-        dynamics.kinematics(&y, &u);
-        let head = Dynamics::head_state(&y);
-        assert!(!dynamics.stays_in_plane(head.v0_head, head.w0_head, &Dynamics::water(&head, &y)));
-        // A planar shape rolled out of the plane under gravity.
-        let (mut y, u) = point(&params, GaitInputs::default(), 0.8);
-        let roll = crate::math::Quat::from_axis_angle([1.0, 0.0, 0.0], 0.2);
-        y[state::ORIENTATION..state::ORIENTATION + 4].copy_from_slice(&roll.to_array());
-        dynamics.kinematics(&y, &u);
-        assert!(dynamics.work.shape.is_planar());
-        let head = Dynamics::head_state(&y);
-        assert!(!dynamics.stays_in_plane(head.v0_head, head.w0_head, &Dynamics::water(&head, &y)));
+        assert!(!stays_in_plane(&params, &y, &u), "a 3-D gait");
+    }
+
+    /// The dual dynamics of a directional derivative takes a plain shape as
+    /// constants (`Shape::set_constant`): it takes the plain shape's planarity with
+    /// it, both ways.
+    #[test]
+    fn a_constant_shape_carries_its_planarity() {
+        let params = Params::default();
+        let shape_of = |inputs: GaitInputs| {
+            let (y, u) = point(&params, inputs, 0.8);
+            let mut plain = Dynamics::<f64>::new(&params);
+            plain.kinematics(&y, &u);
+            plain.work.shape.clone()
+        };
+        let planar = shape_of(GaitInputs::default());
+        let helix = shape_of(GaitInputs {
+            pitch_amplitude: 0.08,
+            ..GaitInputs::default()
+        });
+        assert!(planar.is_planar() && !helix.is_planar());
+        let mut dual = Dynamics::<Dual64>::new(&params);
+        for shape in [&planar, &helix, &planar] {
+            dual.work.shape.set_constant(shape);
+            assert_eq!(dual.work.shape.is_planar(), shape.is_planar());
+        }
     }
 }
