@@ -51,7 +51,7 @@ fn swim_with(
         let o = s.outputs();
         let d = s.diagnostics();
         worst =
-            worst.max((o.power_actuation - d.evaluation.kinetic_energy_rate - o.power_fluid).abs());
+            worst.max((d.internal_power - d.evaluation.kinetic_energy_rate - o.power_fluid).abs());
         scale = scale.max(o.power_actuation.abs());
         finite &= [
             o.head_x,
@@ -250,7 +250,7 @@ fn one_hour_of_swimming_in_ten_second_steps_has_no_drift() {
         let o = s.outputs();
         let d = s.diagnostics();
         worst =
-            worst.max((o.power_actuation - d.evaluation.kinetic_energy_rate - o.power_fluid).abs());
+            worst.max((d.internal_power - d.evaluation.kinetic_energy_rate - o.power_fluid).abs());
         scale = scale.max(o.power_actuation.abs());
         speeds.push(o.cycle_mean_speed);
         headings.push(o.heading);

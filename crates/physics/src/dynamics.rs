@@ -56,7 +56,10 @@ pub struct Evaluation<T: Real = f64> {
     pub head_angular_acceleration: Vec3<T>,
     /// P_f: power given to the water by all fluid loads, W (spec-3d section 8).
     pub power_fluid: T,
-    /// P_act, W.
+    /// P_act, W: from the energy balance dKE/dt + P_f - P_g, which the discrete
+    /// model satisfies to round-off (spec-3d sections 8, 9.4), so that the right-hand
+    /// side needs no sweep of the internal loads; [`Dynamics::internal_loads`] gives
+    /// the same power from the internal moments.
     pub power_actuation: T,
     /// P_g: power of gravity, buoyancy and the ballast on the body, W.
     pub power_gravity: T,
@@ -94,9 +97,12 @@ pub struct Workspace<T: Real = f64> {
     /// mu r'' - f and d(R J R^T w)/dt - c per cell, N/m and N m/m.
     net_load: Vec<Vec3<T>>,
     spin_load: Vec<Vec3<T>>,
-    /// N and C at the nodes (C about r(X)), N and N m.
+    /// N and C at the nodes (C about r(X)), N and N m, of the evaluation that
+    /// [`Dynamics::internal_loads`] last swept (not refreshed by an evaluation).
     pub internal_force: Vec<Vec3<T>>,
     pub internal_moment: Vec<Vec3<T>>,
+    /// F_rT of the last evaluation, head-frame components, N: the sweep's start.
+    tail_force: Vec3<T>,
     /// The kinematics above are of a body that stays in its plane (`in_plane`):
     /// every w along e3.
     in_plane: bool,
@@ -114,6 +120,7 @@ impl<T: Real> Workspace<T> {
             spin_load: vec![z; n],
             internal_force: vec![z; n + 1],
             internal_moment: vec![z; n + 1],
+            tail_force: z,
             in_plane: false,
         }
     }
@@ -484,18 +491,18 @@ impl<T: Real> Dynamics<T> {
         let q = solve_spd6(&system.m, &system.b).unwrap_or([T::cst(f64::NAN); 6]);
         let (acc, ang_acc) = (Vec3::new(q[0], q[1], q[2]), Vec3::new(q[3], q[4], q[5]));
         let nose_force = self.nose_force(&nose, acc);
-        let ([fluid, gravity, kinetic], power_actuation) = if planar {
-            let powers = self.complete_loads_in_plane(acc, ang_acc.z, &water);
-            (powers, self.internal_loads_in_plane(tail))
+        let [fluid, gravity, kinetic] = if planar {
+            self.complete_loads_in_plane(acc, ang_acc.z, &water)
         } else {
-            let powers = self.complete_loads(acc, ang_acc, &water);
-            (powers, self.internal_loads(tail))
+            self.complete_loads(acc, ang_acc, &water)
         };
+        self.work.tail_force = tail;
+        let power_fluid = self.fluid_power(fluid, &water, tail, nose_force);
         let eval = Evaluation {
             head_acceleration: head.to_world(acc),
             head_angular_acceleration: head.to_world(ang_acc),
-            power_fluid: self.fluid_power(fluid, &water, tail, nose_force),
-            power_actuation,
+            power_fluid,
+            power_actuation: kinetic + power_fluid - gravity,
             power_gravity: gravity,
             kinetic_energy_rate: kinetic,
             tail_force: head.to_world(tail),
@@ -532,10 +539,22 @@ impl<T: Real> Dynamics<T> {
         dy[state::ENERGY_ACTUATION] = e.power_actuation;
     }
 
-    /// The internal loads N and C by the sweep from the tail (spec-3d section 7) and
-    /// P_act, from the net loads of the evaluation in the workspace.
-    fn internal_loads(&mut self, tail: Vec3<T>) -> T {
+    /// The internal loads N and C of the last evaluation, by the sweep from the tail
+    /// (spec-3d section 7), into the workspace, and the power of the internal
+    /// moments P_act: the same power as the evaluation's (its energy balance) to
+    /// round-off. Only the outputs and diagnostics need the loads themselves, so the
+    /// right-hand side leaves the sweep to them.
+    pub fn internal_loads(&mut self) -> T {
+        if self.work.in_plane {
+            self.internal_loads_in_plane()
+        } else {
+            self.internal_loads_in_space()
+        }
+    }
+
+    fn internal_loads_in_space(&mut self) -> T {
         let w = &mut self.work;
+        let tail = w.tail_force;
         loads::sweep_from_tail(
             &self.geom,
             &w.nodes,

@@ -81,6 +81,9 @@ pub struct Diagnostics {
     pub internal_force_at_nose: Point,
     /// C(0) from the sweep, N m: must vanish.
     pub moment_at_nose: Point,
+    /// P_act from the sweep's internal moments, W: must equal the evaluation's
+    /// `power_actuation`, which is the energy balance dKE/dt + P_f - P_g (spec-3d 9.4).
+    pub internal_power: f64,
     pub head: HeadState,
     /// r'(L): velocity of the tail tip, m/s.
     pub tail_velocity: Point,
@@ -134,6 +137,7 @@ impl Swimmer {
                 kinetic_energy: 0.0,
                 internal_force_at_nose: [0.0; 3],
                 moment_at_nose: [0.0; 3],
+                internal_power: 0.0,
                 head: Dynamics::head_state(&y),
                 tail_velocity: [0.0; 3],
                 tail_tangent: [0.0; 3],
@@ -442,6 +446,7 @@ impl Swimmer {
     /// buffers the workspace still holds.
     fn observe(&mut self, evaluation: Evaluation) {
         let head = Dynamics::head_state(&self.y);
+        let internal_power = self.dynamics.internal_loads();
         let w = &self.dynamics.work;
         let n = self.dynamics.geom.cells;
         let tail_frame = head.frame.mul_mat(&w.shape.node_frame[n]);
@@ -450,6 +455,7 @@ impl Swimmer {
             kinetic_energy: self.dynamics.kinetic_energy(),
             internal_force_at_nose: head.to_world(w.internal_force[0]).to_array(),
             moment_at_nose: head.to_world(w.internal_moment[0]).to_array(),
+            internal_power,
             head,
             tail_velocity: head.to_world(w.nodes[n].vel).to_array(),
             tail_tangent: tail_frame.c[0].to_array(),

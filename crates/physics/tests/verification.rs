@@ -184,7 +184,7 @@ fn actuation_power_balances_kinetic_energy_rate_and_fluid_power() {
             s.advance_to(k as f64 * 0.025).unwrap();
             let (o, d) = (s.outputs(), s.diagnostics());
             worst = worst
-                .max((o.power_actuation - d.evaluation.kinetic_energy_rate - o.power_fluid).abs());
+                .max((d.internal_power - d.evaluation.kinetic_energy_rate - o.power_fluid).abs());
             scale = scale.max(o.power_actuation.abs());
         }
         // The sweep's C(X) is the exact generalised force of the discrete shape, so the

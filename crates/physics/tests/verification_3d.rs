@@ -260,9 +260,13 @@ fn energy_balances_at_every_instant_with_gravity_ballast_and_a_heavy_body() {
     let mut scale: f64 = 0.0;
     for k in 1..=120 {
         s.advance_to(k as f64 * 0.05).unwrap();
-        let e = s.diagnostics().evaluation;
-        let residual =
-            e.power_actuation - (e.kinetic_energy_rate + e.power_fluid - e.power_gravity);
+        let (d, e) = (s.diagnostics(), s.diagnostics().evaluation);
+        // The sweep's power against the balance, which the evaluation's P_act is.
+        let residual = d.internal_power - (e.kinetic_energy_rate + e.power_fluid - e.power_gravity);
+        assert_eq!(
+            e.power_actuation,
+            e.kinetic_energy_rate + e.power_fluid - e.power_gravity
+        );
         worst = worst.max(residual.abs());
         scale = scale
             .max(e.power_actuation.abs())

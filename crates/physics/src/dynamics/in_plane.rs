@@ -186,8 +186,9 @@ impl<T: Real> Dynamics<T> {
 
     /// The internal loads ([`loads::sweep_from_tail_in_plane`]) and P_act of the
     /// evaluation in the workspace.
-    pub(super) fn internal_loads_in_plane(&mut self, tail: Vec3<T>) -> T {
+    pub(super) fn internal_loads_in_plane(&mut self) -> T {
         let w = &mut self.work;
+        let tail = w.tail_force;
         loads::sweep_from_tail_in_plane(
             &self.geom,
             &w.nodes,
@@ -285,11 +286,12 @@ mod tests {
         let mut dy = [T::zero(); state::LEN];
         let e = dynamics.evaluate(y, u, &mut dy);
         assert_eq!(dynamics.work.in_plane, in_plane, "the forms asked for");
+        let swept_power = dynamics.internal_loads();
         let head = Dynamics::head_state(y);
         let (p, l) = dynamics.impulse(&head);
         let (kinetic, zero) = (dynamics.kinetic_energy(), T::zero());
         let mut read = vec![p, l, dynamics.centre_of_mass_offset(&head)];
-        read.push(Vec3::new(kinetic, zero, zero));
+        read.push(Vec3::new(kinetic, swept_power, zero));
         let w = &dynamics.work;
         for k in &w.cells {
             read.extend([k.point.d, k.point.vel, k.point.acc_free, k.v, k.spin, k.w]);

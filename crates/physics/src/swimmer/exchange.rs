@@ -116,6 +116,8 @@ impl Tangent {
                 .evaluate_on_shape(&yd, &ud, &self.shape, &mut dyd)
         };
         let outputs = (wanted == TangentOf::DerivativesAndOutputs).then(|| {
+            // The outputs' bending moments are the sweep's.
+            self.dynamics.internal_loads();
             let head = Dynamics::head_state(&yd);
             let kinetic_energy = self.dynamics.kinetic_energy();
             outputs_at(
