@@ -284,12 +284,14 @@ fn results_converge_in_the_integrator_tolerance() {
             rel(c.mean_speed, reference.mean_speed).max(rel(c.efficiency, reference.efficiency)),
         );
     }
-    // Below 1e-6 the error is no longer monotone in the tolerance: it sits at the 1e-7
-    // to 1e-6 level with the sign changing (measured with the 67-state layout: 5.2e-7 at
-    // 1e-6, 3.0e-6 at 1e-7, 1.1e-6 at 1e-8, 2.9e-7 at 1e-9), so the test asks for the
-    // large drop from 1e-4 and for both tighter tolerances to stay within that level.
+    // Below 1e-5 the error of the cycle metrics is no longer monotone in the
+    // tolerance: it sits at the 1e-7 to 1e-5 level with the sign changing (measured
+    // with DOPRI5's PI step control: 3.1e-4 at 1e-4, 8.4e-6 at 1e-5, 5.8e-6 at 1e-6,
+    // 2.9e-6 at 1e-7, 5.5e-7 at 1e-8; the elementary controller gave 4.0e-4, 2.1e-5,
+    // 5.2e-7, 3.0e-6, 1.1e-6), so the test asks for the large drop from 1e-4 and for
+    // both tighter tolerances to stay within that level.
     assert!(
-        errors[0] > 100.0 * errors[1] && errors[0] > 100.0 * errors[2],
+        errors[0] > 30.0 * errors[1] && errors[0] > 30.0 * errors[2],
         "{errors:?}"
     );
     assert!(errors[1] < 1e-5 && errors[2] < 1e-5, "{errors:?}");

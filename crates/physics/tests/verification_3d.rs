@@ -589,3 +589,22 @@ fn dual_numbers_give_the_directional_derivative_of_the_right_hand_side() {
     // Central differences at h = 1e-6 are accurate to about 1e-8 relative here.
     assert!(worst < 1e-6, "{worst}");
 }
+
+#[test]
+fn the_step_size_controller_keeps_the_helix_rejections_rare() {
+    // The helix's local error swings along the gait cycle (roll, pitch, vertical
+    // velocity): the elementary controller h 0.9 err^(-1/5) overshot and had 13 % of
+    // its trial steps rejected (81 of 627 in these 20 s); DOPRI5's PI controller,
+    // remembering the last error, keeps them under 6 % (measured 4.8 %).
+    let mut s = Swimmer::new(Params::default(), helix_gait()).unwrap();
+    s.advance_to(20.0).unwrap();
+    let i = s.integrator();
+    let trials = i.accepted_steps + i.rejected_steps;
+    let share = i.rejected_steps as f64 / trials as f64;
+    println!(
+        "helix, 20 s: {} of {trials} trial steps rejected ({:.1} %)",
+        i.rejected_steps,
+        100.0 * share
+    );
+    assert!(share < 0.06, "{} of {trials} rejected", i.rejected_steps);
+}
