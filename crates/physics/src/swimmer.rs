@@ -21,8 +21,8 @@ use super::outputs::{BENDING_STATIONS, Outputs};
 use super::params::{GaitInputs, Params, Tunables};
 
 /// Version of the [`Snapshot`] layout (2: the 3-D model; 3: gait laws 3 and 4, 24
-/// filters and 67 states).
-pub const SNAPSHOT_VERSION: u32 = 3;
+/// filters and 67 states; 4: the integrator's remembered error, for its PI step control).
+pub const SNAPSHOT_VERSION: u32 = 4;
 
 /// The dynamics with the gait inputs held over an integration interval.
 struct HeldInputs<'a> {

@@ -153,3 +153,20 @@ fn cycle_outputs_are_zero_until_the_first_cycle_completes() {
     assert_eq!(s.outputs().cycle_count, 1);
     assert!(s.outputs().cycle_mean_speed > 0.0);
 }
+
+#[test]
+fn a_snapshot_of_the_previous_layout_is_refused_by_its_version() {
+    let mut s = Swimmer::paper_initial();
+    s.advance_to(0.3).unwrap();
+    let mut old = serde_json::to_value(s.snapshot()).unwrap();
+    // Version 3 had no remembered error in the integrator.
+    old["version"] = serde_json::json!(3);
+    old["integrator"]
+        .as_object_mut()
+        .unwrap()
+        .remove("previous_error")
+        .unwrap();
+    let parsed: eel_physics::Snapshot = serde_json::from_value(old).unwrap();
+    let err = Swimmer::from_snapshot(&parsed).unwrap_err().to_string();
+    assert!(err.contains("version 3"), "{err}");
+}
