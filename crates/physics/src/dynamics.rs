@@ -545,27 +545,26 @@ impl<T: Real> Dynamics<T> {
     /// round-off. Only the outputs and diagnostics need the loads themselves, so the
     /// right-hand side leaves the sweep to them.
     pub fn internal_loads(&mut self) -> T {
-        if self.work.in_plane {
-            self.internal_loads_in_plane()
-        } else {
-            self.internal_loads_in_space()
-        }
-    }
-
-    fn internal_loads_in_space(&mut self) -> T {
         let w = &mut self.work;
-        let tail = w.tail_force;
-        loads::sweep_from_tail(
+        let (sweep, power): (loads::Sweep<T>, loads::Power<T>) = if w.in_plane {
+            (
+                loads::sweep_from_tail_in_plane,
+                loads::actuation_power_in_plane,
+            )
+        } else {
+            (loads::sweep_from_tail, loads::actuation_power)
+        };
+        sweep(
             &self.geom,
             &w.nodes,
             &w.cells,
             &w.net_load,
             &w.spin_load,
-            tail,
+            w.tail_force,
             &mut w.internal_force,
             &mut w.internal_moment,
         );
-        loads::actuation_power(&w.shape, &w.internal_moment)
+        power(&w.shape, &w.internal_moment)
     }
 
     /// F_rT (spec-3d section 5), head-frame components; zero when switched off.

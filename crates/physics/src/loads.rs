@@ -4,6 +4,21 @@ use super::geometry::Geometry;
 use super::kinematics::{CellKinematics, PointKinematics, Shape};
 use super::math::{Mat3, Real, Vec3};
 
+/// [`sweep_from_tail`] or its in-plane form.
+pub type Sweep<T> = fn(
+    &Geometry,
+    &[PointKinematics<T>],
+    &[CellKinematics<T>],
+    &[Vec3<T>],
+    &[Vec3<T>],
+    Vec3<T>,
+    &mut [Vec3<T>],
+    &mut [Vec3<T>],
+);
+
+/// [`actuation_power`] or its in-plane form.
+pub type Power<T> = fn(&Shape<T>, &[Vec3<T>]) -> T;
+
 /// Internal force N and moment C at every node, N and N m: the wrench exerted
 /// by the part [0, X) on the part (X, L], C about r(X).
 ///

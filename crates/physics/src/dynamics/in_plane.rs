@@ -11,7 +11,6 @@
 //! zero, so the 6x6 system keeps its general solve with an identity in place of
 //! its out-of-plane block: the Cholesky factors of the in-plane rows are the same
 //! numbers either way, since their coupling to that block is zero.
-use super::super::loads;
 use super::super::math::{Real, Vec3};
 use super::{CellLoads, Dynamics, Nose, System, Water};
 
@@ -182,24 +181,6 @@ impl<T: Real> Dynamics<T> {
         }
         let h = self.geom.h;
         [fluid * h, zero, kinetic * h]
-    }
-
-    /// The internal loads ([`loads::sweep_from_tail_in_plane`]) and P_act of the
-    /// evaluation in the workspace.
-    pub(super) fn internal_loads_in_plane(&mut self) -> T {
-        let w = &mut self.work;
-        let tail = w.tail_force;
-        loads::sweep_from_tail_in_plane(
-            &self.geom,
-            &w.nodes,
-            &w.cells,
-            &w.net_load,
-            &w.spin_load,
-            tail,
-            &mut w.internal_force,
-            &mut w.internal_moment,
-        );
-        loads::actuation_power_in_plane(&w.shape, &w.internal_moment)
     }
 }
 
