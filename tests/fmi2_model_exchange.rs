@@ -142,7 +142,8 @@ fn the_model_exchange_calling_sequence_is_enforced_and_illegal_calls_leave_the_i
     assert_eq!(inst.enter_init(), OK);
     illegal(&inst, inst.continuous_time(), "fmi2EnterContinuousTimeMode");
     assert_eq!(inst.exit_init(), OK);
-    // Event mode: states cannot be set, the solver's step cannot complete, no DoStep.
+    // Event mode: the state vector cannot be set (fmi2SetReal on a state can),
+    // the solver's step cannot complete, no DoStep.
     illegal(&inst, inst.set_x(&[0.0; STATES]), "fmi2SetContinuousStates");
     illegal(&inst, inst.completed().0, "fmi2CompletedIntegratorStep");
     illegal(&inst, inst.do_step(0.0, 0.1), "fmi2DoStep");
@@ -182,6 +183,120 @@ fn a_co_simulation_instance_refuses_model_exchange_and_a_tunable_waits_for_event
     assert_eq!(me.set_real(&[vr("hydro.cd2")], &[1.0]), ERROR);
     assert!(me.log.contains("event mode"), "{}", me.log.dump());
     assert_eq!(me.set_real(&[vr("gait.turn_curvature")], &[0.5]), OK);
+}
+
+/// fmi2SetReal on continuous states (as CasADi sets them, and as the Reference
+/// FMUs accept it) is fmi2SetContinuousStates element by element, in
+/// continuous-time and event mode alike: the same states and bit-identical
+/// derivatives; inputs set in the same call take effect with them.
+#[test]
+fn states_set_through_fmi2_set_real_equal_the_state_vector_setter() {
+    let by_vector = initialised_me();
+    let by_name = initialised_me();
+    for inst in [&by_vector, &by_name] {
+        assert_eq!(inst.continuous_time(), OK);
+    }
+    let mut x = by_vector.x();
+    x[0] += 0.25;
+    x[10] = 0.3;
+    x[13] = 1.0;
+    let turn = vr("gait.turn_curvature");
+    assert_eq!(by_vector.set_real(&[turn], &[0.5]), OK);
+    assert_eq!(by_vector.set_x(&x), OK);
+    let (states, values) = (
+        [FIRST_STATE, FIRST_STATE + 10, FIRST_STATE + 13, turn],
+        [x[0], x[10], x[13], 0.5],
+    );
+    assert_eq!(
+        by_name.set_real(&states, &values),
+        OK,
+        "{}",
+        by_name.log.dump()
+    );
+    assert_eq!(bits(&by_name.x()), bits(&x));
+    assert_eq!(bits(&by_name.dx()), bits(&by_vector.dx()));
+    let (s, read) = by_name.get_real(&[FIRST_STATE + 10]);
+    assert_eq!((s, read), (OK, vec![0.3]));
+    // Event mode too.
+    for inst in [&by_vector, &by_name] {
+        assert_eq!(inst.event_mode(), OK);
+    }
+    x[1] = -0.5;
+    assert_eq!(by_name.set_real(&[FIRST_STATE + 1], &[-0.5]), OK);
+    assert_eq!(bits(&by_name.x()), bits(&x));
+    assert_eq!(by_vector.continuous_time(), OK);
+    assert_eq!(by_vector.set_x(&x), OK);
+    assert_eq!(bits(&by_name.dx()), bits(&by_vector.dx()));
+}
+
+/// What fmi2SetReal still refuses: a derivative at any time, a state before
+/// initialisation and in co-simulation, and a state the model cannot take
+/// (the state vector's own checks, named by the variable), all or nothing.
+#[test]
+fn states_that_fmi2_set_real_refuses_are_named_and_change_nothing() {
+    let cs = Instance::initialized(None);
+    assert_eq!(cs.set_real(&[FIRST_STATE], &[1.0]), ERROR);
+    assert!(
+        cs.log.contains("state.head.r[1]") && cs.log.contains("model exchange"),
+        "{}",
+        cs.log.dump()
+    );
+    let before = me_instance();
+    assert_eq!(before.set_real(&[FIRST_STATE], &[1.0]), ERROR);
+    assert!(
+        before.log.contains("once the model is initialised"),
+        "{}",
+        before.log.dump()
+    );
+    let me = initialised_me();
+    assert_eq!(me.continuous_time(), OK);
+    assert_eq!(me.set_real(&[FIRST_DERIVATIVE], &[1.0]), ERROR);
+    assert!(
+        me.log.contains("is a state derivative and cannot be set"),
+        "{}",
+        me.log.dump()
+    );
+    let (x, dx) = (me.x(), me.dx());
+    let turn = vr("gait.turn_curvature");
+    let quaternion: Vec<Vr> = (3..7).map(|i| FIRST_STATE + i).collect();
+    for (values, name) in [
+        (vec![0.0; 4], "state.head.q"),
+        (vec![1e-3, 0.0, 0.0, 0.0], "state.head.q"),
+        (vec![3.0, 0.0, 0.0, 0.0], "state.head.q"),
+    ] {
+        me.log.clear();
+        let mut vrs = vec![turn];
+        vrs.extend(&quaternion);
+        let mut all = vec![0.5];
+        all.extend(&values);
+        assert_eq!(me.set_real(&vrs, &all), ERROR, "{values:?}");
+        assert!(
+            me.log.contains(name) && me.log.contains("norm"),
+            "{}",
+            me.log.dump()
+        );
+        assert_eq!(bits(&me.x()), bits(&x), "a refused state changed nothing");
+        assert_eq!(bits(&me.dx()), bits(&dx));
+        assert_eq!(
+            me.get_real(&[turn]).1,
+            vec![0.0],
+            "nor the input set with it"
+        );
+        // The state vector's setter refuses the same state, by the same name.
+        let mut bad = x.clone();
+        bad[3..7].copy_from_slice(&values);
+        me.log.clear();
+        assert_eq!(me.set_x(&bad), ERROR);
+        assert!(
+            me.log.contains(name) && me.log.contains("norm"),
+            "{}",
+            me.log.dump()
+        );
+        assert_eq!(bits(&me.dx()), bits(&dx));
+    }
+    me.log.clear();
+    assert_eq!(me.set_real(&[FIRST_STATE + 2], &[f64::INFINITY]), ERROR);
+    assert!(me.log.contains("state.head.r[3]"), "{}", me.log.dump());
 }
 
 /// A fixed-step classical RK4 importer with event handling at the phase levels.

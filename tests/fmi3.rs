@@ -882,6 +882,36 @@ impl Fmu {
     }
 }
 
+/// fmi3SetFloat64 on continuous states is fmi3SetContinuousStates element by
+/// element in continuous-time mode (as importers such as CasADi set them);
+/// a derivative stays refused.
+#[test]
+fn states_set_through_fmi3_set_float64_equal_the_state_vector_setter() {
+    let by_vector = Fmu::new_me();
+    let by_name = Fmu::new_me();
+    for f in [&by_vector, &by_name] {
+        assert_eq!(f.enter_init(0.0, None), OK);
+        assert_eq!(unsafe { (lib().fmi3ExitInitializationMode)(f.c) }, OK);
+        assert_eq!(f.update().0, OK);
+        assert_eq!(unsafe { (lib().fmi3EnterContinuousTimeMode)(f.c) }, OK);
+    }
+    let mut x = by_vector.x();
+    x[0] += 0.5;
+    x[11] = -0.2;
+    assert_eq!(by_vector.set_x(&x), OK);
+    let first = eelswimmer::fmu::exchange::FIRST_STATE;
+    assert_eq!(by_name.set64(&[first, first + 11], &[x[0], x[11]]), OK);
+    assert_eq!(bits(&by_name.x()), bits(&x));
+    assert_eq!(bits(&by_name.dx()), bits(&by_vector.dx()));
+    let derivative = eelswimmer::fmu::exchange::FIRST_DERIVATIVE;
+    assert_eq!(by_name.set64(&[derivative], &[1.0]), ERROR);
+    assert!(
+        by_name.last_message().contains("state derivative"),
+        "{}",
+        by_name.last_message()
+    );
+}
+
 /// An illegal call: fmi3Error, logged with the function's name, and nothing changed.
 fn illegal(f: &Fmu, status: fmi3Status, name: &str) {
     assert_eq!(status, ERROR, "{name}");
@@ -1174,7 +1204,7 @@ fn me_rows() -> Vec<(&'static str, Call, &'static [MeState])> {
         ("fmi3SetTime", |f| f.set_time(0.0), RUNNING),
         (
             "fmi3SetContinuousStates",
-            |f| f.set_x(&[0.0; STATES]),
+            |f| f.set_x(&resting_state()),
             &[ContinuousTime],
         ),
         (
@@ -1296,4 +1326,11 @@ fn state_vector_getters_in_initialization_mode_answer_the_state_as_set_so_far() 
     assert_eq!(bits(&nominals_after), bits(&nominals));
     let (_, z_after) = f.vector(lib().fmi3GetEventIndicators, 1);
     assert_eq!(bits(&z_after), bits(&z));
+}
+
+/// A state the model takes: the default swimmer's initial state (an all-zero
+/// vector has no attitude and no wavelength, and is refused).
+fn resting_state() -> [f64; STATES] {
+    let swimmer = eelswimmer::Swimmer::new(Default::default(), Default::default());
+    *swimmer.expect("the default swimmer").state()
 }

@@ -372,8 +372,18 @@ fn model_structure(w: &mut W, md: &ModelDescription, vars: &[Variable3]) {
         empty(w, "ContinuousStateDerivative", &attrs);
     }
     for i in rules::initial_unknown_indices(&scalars) {
-        let vr = scalars[i - 1].value_reference.to_string();
-        empty(w, "InitialUnknown", &[("valueReference", vr)]);
+        let vr = scalars[i - 1].value_reference;
+        let deps = initial_dependencies(vr)
+            .unwrap_or_else(|| panic!("initial unknown {vr} has no declared dependencies"));
+        let refs: Vec<String> = deps.iter().map(u32::to_string).collect();
+        empty(
+            w,
+            "InitialUnknown",
+            &[
+                ("valueReference", vr.to_string()),
+                ("dependencies", refs.join(" ")),
+            ],
+        );
     }
     if md.model_exchange.is_some() {
         let vr = arrays::EVENT_INDICATOR_VALUE_REFERENCE.to_string();
@@ -393,6 +403,21 @@ fn output_dependencies(vr: u32) -> Option<Vec<u32>> {
     let mut knowns = Vec::new();
     for e in elements {
         knowns.extend(exchange::output_dependencies(e)?);
+    }
+    Some(fmi3_knowns(knowns))
+}
+
+/// An FMI 3 initial unknown's dependencies on inputs and parameters
+/// (`fmu::exchange::initial_dependencies`), an array's the union of its
+/// elements', array elements named by their array.
+fn initial_dependencies(vr: u32) -> Option<Vec<u32>> {
+    let elements = match arrays::find(vr) {
+        Some(a) => a.element_references.clone(),
+        None => vec![vr],
+    };
+    let mut knowns = Vec::new();
+    for e in elements {
+        knowns.extend(exchange::initial_dependencies(e)?);
     }
     Some(fmi3_knowns(knowns))
 }
@@ -466,7 +491,7 @@ mod tests {
         assert!(xml.contains(r#"name="time" valueReference="0""#));
         assert!(xml.contains(r#"canGetAndSetFMUState="true""#));
         assert!(xml.contains(r#"<Output valueReference="500" dependencies="#));
-        assert!(xml.contains(r#"<InitialUnknown valueReference="502"/>"#));
+        assert!(xml.contains(r#"<InitialUnknown valueReference="502" dependencies=""#));
         // An input array starts with every element's start value.
         assert!(xml.contains(r#"name="gait.curvature" valueReference="503""#));
         assert!(

@@ -3,7 +3,7 @@
 //! fmi2ExitInitializationMode from the parameters set.
 use serde::{Deserialize, Serialize};
 
-use super::variables::{self, Access, Causality, Texts, VarType, Variability, Variable};
+use super::variables::{self, Access, Texts, VarType, Variability, Variable};
 use super::{exchange, profiles};
 use crate::fmi2::core::model::{EventUpdate, Refusal, Resources};
 use crate::fmi2::{CoSimulation, Model, Phase, StepFailure, ValueType};
@@ -68,23 +68,49 @@ fn lookup(value_type: ValueType, vr: u32) -> Result<&'static Variable, String> {
         .ok_or_else(|| format!("unknown {value_type:?} value reference {vr}"))
 }
 
-/// Whether `v` may be set in `phase` (FMI 2.0 section 4.2.4, fmu-interface.md
+/// Whether `v` may be set in `phase` (FMI 2.0 section 4.2.4, docs/fmu-interface.md
 /// "Where to set what"): fixed parameters until initialisation ends, tunables
-/// and inputs at any time a set is allowed at all.
+/// and inputs at any time a set is allowed at all, and in model exchange's
+/// event and continuous-time modes the continuous states, as the Reference
+/// FMUs accept them there and importers such as CasADi set them
+/// (docs/importers.md).
 fn settable(v: &Variable, phase: Phase) -> Result<(), &'static str> {
-    match (v.causality, v.variability, phase) {
-        (Causality::Output, ..) => Err("is an output and cannot be set"),
-        (Causality::Local, ..) => Err(
-            "is a continuous state or derivative and cannot be set (model exchange sets states with fmi2SetContinuousStates)",
+    match (v.access, v.variability, phase) {
+        (Access::Output { .. }, ..) => Err("is an output and cannot be set"),
+        (Access::Derivative { .. }, ..) => Err("is a state derivative and cannot be set"),
+        (Access::State { .. }, _, Phase::Event | Phase::ContinuousTime) => Ok(()),
+        (Access::State { .. }, ..) => Err(
+            "is a continuous state: it can be set in model exchange's event and continuous-time modes only, once the model is initialised",
         ),
-        (Causality::Parameter, Variability::Fixed, Phase::StepComplete | Phase::ContinuousTime) => {
+        (_, Variability::Fixed, Phase::StepComplete | Phase::Event | Phase::ContinuousTime) => {
             Err("is a fixed parameter and cannot be set after initialisation")
         }
-        (Causality::Parameter, _, Phase::ContinuousTime) => {
+        (Access::Parameter { .. }, _, Phase::ContinuousTime) => {
             Err("is a tunable parameter and can be set in event mode only (model exchange)")
         }
         _ => Ok(()),
     }
+}
+
+/// A model error as the importer reads it: a state refused by its index is
+/// named by its variable.
+fn describe(e: ModelError) -> String {
+    match e {
+        ModelError::UnusableState {
+            index,
+            value,
+            reason,
+        } => format!("{} = {value} refused: {reason}", state_name(index)),
+        e => e.to_string(),
+    }
+}
+
+/// The name of continuous state `index` in the variable table.
+fn state_name(index: usize) -> &'static str {
+    variables::variables()
+        .iter()
+        .find(|v| matches!(v.access, Access::State { index: i } if i == index))
+        .map_or("a continuous state", |v| v.name)
 }
 
 fn check_value(v: &Variable, value: f64) -> Result<(), String> {
@@ -284,6 +310,7 @@ impl Model for EelFmu {
         // Validate and apply on copies; commit only if every value is accepted.
         let mut params = self.params.clone();
         let mut inputs = self.inputs;
+        let mut states: Option<[f64; exchange::STATES]> = None;
         for (&vr, &value) in value_references.iter().zip(values) {
             let v = lookup(value_type, vr)?;
             settable(v, phase)
@@ -292,8 +319,13 @@ impl Model for EelFmu {
             match v.access {
                 Access::Parameter { set, .. } => set(&mut params, value),
                 Access::Input { set, .. } => set(&mut inputs, value),
-                Access::Output { .. } | Access::State { .. } | Access::Derivative { .. } => {
-                    unreachable!("outputs and locals are not settable")
+                Access::State { index } => {
+                    let swimmer = self.swimmer.as_ref().filter(|_| self.initialized);
+                    let current = swimmer.ok_or("the model is not initialised")?.state();
+                    states.get_or_insert(*current)[index] = value;
+                }
+                Access::Output { .. } | Access::Derivative { .. } => {
+                    unreachable!("outputs and derivatives are not settable")
                 }
                 Access::Text { .. } => {
                     unreachable!("lookup finds String rows for set_strings only")
@@ -304,7 +336,9 @@ impl Model for EelFmu {
             let swimmer = self.swimmer.as_mut().expect("initialised");
             inputs.validate().map_err(|e| e.to_string())?;
             params.tunables().validate().map_err(|e| e.to_string())?;
-            if inputs != self.inputs {
+            if let Some(y) = states {
+                swimmer.set_inputs_and_state(inputs, &y).map_err(describe)?;
+            } else if inputs != self.inputs {
                 swimmer.set_inputs(inputs).map_err(|e| e.to_string())?;
             }
             if params.tunables() != self.params.tunables() {
@@ -463,7 +497,7 @@ impl Model for EelFmu {
     fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), Refusal> {
         self.initialised_mut()?
             .set_state(x)
-            .map_err(|e| Refusal::Error(e.to_string()))
+            .map_err(|e| Refusal::Error(describe(e)))
     }
 
     fn nominals_of_continuous_states(&mut self, nominals: &mut [f64]) -> Result<(), Refusal> {

@@ -171,6 +171,118 @@ pub fn output_dependencies(vr: u32) -> Option<Vec<u32>> {
     Some(deps)
 }
 
+/// The value reference of parameter `name` of the table.
+fn parameter(name: &str) -> u32 {
+    variables::variables()
+        .iter()
+        .find(|v| v.name == name && v.causality == Causality::Parameter)
+        .unwrap_or_else(|| panic!("{name} is a parameter of the table"))
+        .value_reference
+}
+
+/// The parameters that place and launch the body (`initial.*`: they enter
+/// the initial state only) or steer the integrator (tolerances and largest
+/// step: they enter no value at an instant); every other parameter, the
+/// number of cells and `body.profile` among them, enters the right-hand side.
+fn enters_right_hand_side(v: &variables::Variable) -> bool {
+    const INTEGRATOR: [&str; 3] = ["solver.rel_tol", "solver.abs_tol", "solver.max_step"];
+    v.causality == Causality::Parameter
+        && !v.name.starts_with("initial.")
+        && !INTEGRATOR.contains(&v.name)
+}
+
+/// The parameters of [`enters_right_hand_side`], by value reference.
+fn model_parameters() -> impl Iterator<Item = u32> {
+    variables::variables()
+        .iter()
+        .filter(|v| enters_right_hand_side(v))
+        .map(|v| v.value_reference)
+}
+
+/// What the initial value of state `i` depends on (the swimmer's initial
+/// state, docs/model.md "Initial state"): the position on `initial.x/y/z`, the
+/// orientation on the heading, pitch and roll, the velocity on those and the
+/// speed, each filter that starts at its input on that input; every other
+/// state starts at 0.
+fn initial_state_dependencies(i: usize) -> Vec<u32> {
+    let attitude = || ["initial.heading", "initial.pitch", "initial.roll"].map(parameter);
+    match i {
+        state::POSITION..state::ORIENTATION => {
+            vec![parameter(
+                ["initial.x", "initial.y", "initial.z"][i - state::POSITION],
+            )]
+        }
+        state::ORIENTATION..state::VELOCITY => attitude().to_vec(),
+        state::VELOCITY..state::ANGULAR_VELOCITY => {
+            let mut deps = attitude().to_vec();
+            deps.push(parameter("initial.speed"));
+            deps
+        }
+        _ if (state::FILTER..state::FILTER_RATE).contains(&i) => {
+            let k = i - state::FILTER;
+            let mut unit = [0.0; N_FILTERS];
+            unit[k] = 1.0;
+            let starts_at_input = gait::initial_filter_values(&unit)[k] != 0.0;
+            if starts_at_input {
+                vec![input_of(k)]
+            } else {
+                Vec::new()
+            }
+        }
+        _ => Vec::new(),
+    }
+}
+
+/// Dependencies on states and inputs, with each state replaced by what its
+/// initial value depends on: the same quantity at initialisation.
+fn at_initialisation(deps: Vec<u32>) -> Vec<u32> {
+    deps.into_iter()
+        .flat_map(|k| match k.checked_sub(FIRST_STATE) {
+            Some(i) if (i as usize) < STATES => initial_state_dependencies(i as usize),
+            _ => vec![k],
+        })
+        .collect()
+}
+
+/// What the initial unknown with value reference `vr` (a continuous state,
+/// its derivative or an output) depends on at initialisation, as value
+/// references of inputs and parameters, each once and in order: its
+/// dependencies on states and inputs ([`derivative_dependencies`],
+/// [`output_dependencies`]) at the initial state, and the parameters of the
+/// right-hand side where the value takes the body, the fluid or the filters
+/// (the accelerations and powers, the filters' rates, and the outputs that
+/// take the shape or the loads). None for any other value reference.
+pub fn initial_dependencies(vr: u32) -> Option<Vec<u32>> {
+    let index = |first: u32| {
+        vr.checked_sub(first)
+            .map(|i| i as usize)
+            .filter(|&i| i < STATES)
+    };
+    let mut deps = if let Some(i) = index(FIRST_STATE) {
+        initial_state_dependencies(i)
+    } else if let Some(i) = index(FIRST_DERIVATIVE) {
+        let mut deps = at_initialisation(derivative_dependencies(i));
+        if (state::FILTER_RATE..state::ENERGY_FLUID).contains(&i) {
+            deps.push(parameter("gait.time_constant"));
+        } else if derivative_dependencies(i) == loads() {
+            deps.extend(model_parameters());
+        }
+        deps
+    } else {
+        let on_states = output_dependencies(vr)?;
+        let shape: Vec<u32> = shape_value().chain(shape_filters().map(input_of)).collect();
+        let takes_shape = on_states.iter().any(|k| shape.contains(k));
+        let mut deps = at_initialisation(on_states);
+        if takes_shape {
+            deps.extend(model_parameters());
+        }
+        deps
+    };
+    deps.sort_unstable();
+    deps.dedup();
+    Some(deps)
+}
+
 /// A known of a directional derivative: a state or an input.
 enum Known {
     State(usize),
@@ -291,4 +403,130 @@ pub fn directional_derivative(
         };
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every initial unknown's value, in table order: states, derivatives, Real outputs.
+    fn initial_unknowns(params: &Params, inputs: &GaitInputs) -> Vec<(u32, f64)> {
+        let swimmer = Swimmer::new(params.clone(), *inputs).expect("a valid swimmer");
+        let mut values = Vec::new();
+        for i in 0..STATES {
+            values.push((state_of(i), swimmer.state()[i]));
+            values.push((FIRST_DERIVATIVE + i as u32, swimmer.derivative()[i]));
+        }
+        for v in variables::variables() {
+            if let Access::Output { get } = v.access {
+                values.push((v.value_reference, get(swimmer.outputs())));
+            }
+        }
+        values
+    }
+
+    /// A base point with every state and input away from the special values
+    /// at which a dependency could vanish by accident: pitched and rolled,
+    /// moving, bending in both planes.
+    fn three_dimensional_base() -> (Params, GaitInputs) {
+        let mut params = Params::default();
+        params.initial.pitch = 0.1;
+        params.initial.roll = 0.2;
+        params.initial.speed = 0.3;
+        let mut inputs = GaitInputs::default();
+        for v in variables::variables() {
+            if let Access::Input { get, set } = v.access {
+                let value = get(&inputs);
+                let max = v.max.unwrap_or(f64::INFINITY);
+                set(&mut inputs, (value + 0.01 * (1.0 + value.abs())).min(max));
+            }
+        }
+        (params, inputs)
+    }
+
+    /// A changed value of a known within its declared range.
+    fn nudged(v: &variables::Variable, value: f64) -> f64 {
+        if v.var_type != VarType::Real {
+            let max = v.max.unwrap_or(1.0);
+            return if value + 1.0 <= max {
+                value + 1.0
+            } else {
+                value - 1.0
+            };
+        }
+        let up = value + 1e-3 * (1.0 + value.abs());
+        if v.max.is_some_and(|m| up > m) {
+            value - 1e-3 * (1.0 + value.abs())
+        } else {
+            up
+        }
+    }
+
+    /// Perturbing any known (a parameter or an input) changes only initial
+    /// unknowns that declare it: no dependency is missing, at the planar
+    /// defaults and at a three-dimensional point.
+    #[test]
+    fn initial_dependencies_cover_every_known_that_moves_an_initial_unknown() {
+        let mut checked = 0;
+        for (params, inputs) in [
+            (Params::default(), GaitInputs::default()),
+            three_dimensional_base(),
+        ] {
+            let base = initial_unknowns(&params, &inputs);
+            for v in variables::variables() {
+                let (mut p, mut u) = (params.clone(), inputs);
+                match v.access {
+                    Access::Parameter { get, set } => {
+                        let value = nudged(v, get(&p));
+                        set(&mut p, value)
+                    }
+                    Access::Input { get, set } => {
+                        let value = nudged(v, get(&u));
+                        set(&mut u, value)
+                    }
+                    _ => continue,
+                }
+                if Swimmer::new(p.clone(), u).is_err() {
+                    continue;
+                }
+                for ((vr, before), (_, after)) in base.iter().zip(initial_unknowns(&p, &u)) {
+                    if before.to_bits() != after.to_bits() && !(before.is_nan() && after.is_nan()) {
+                        let deps = initial_dependencies(*vr).expect("an initial unknown");
+                        assert!(
+                            deps.contains(&v.value_reference),
+                            "{} moves initial unknown {vr} ({before} -> {after}), which does not declare it: {deps:?}",
+                            v.name
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 1000, "only {checked} moved unknowns were checked");
+    }
+
+    /// The initial state takes its pose from `initial.*`, the filters that do
+    /// not start at zero from their inputs, and nothing else.
+    #[test]
+    fn initial_states_depend_on_the_pose_and_the_starting_filters_only() {
+        assert_eq!(
+            initial_dependencies(state_of(state::POSITION + 2)),
+            Some(vec![parameter("initial.z")])
+        );
+        assert_eq!(initial_dependencies(state_of(state::PHASE)), Some(vec![]));
+        let frequency = state_of(state::FILTER + gait::FREQUENCY);
+        assert_eq!(
+            initial_dependencies(frequency),
+            Some(vec![input_of(gait::FREQUENCY)])
+        );
+        let acceleration = FIRST_DERIVATIVE + state::VELOCITY as u32;
+        let deps = initial_dependencies(acceleration).expect("a derivative");
+        assert!(deps.contains(&parameter("body.length")));
+        assert!(!deps.contains(&parameter("solver.rel_tol")));
+        assert_eq!(
+            initial_dependencies(7),
+            None,
+            "a parameter is no initial unknown"
+        );
+    }
 }

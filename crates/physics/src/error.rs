@@ -31,6 +31,14 @@ pub enum ModelError {
     StepSizeUnderflow { time: f64, step: f64 },
     #[error("non-finite state at t = {time} s; the state is kept at t = {time} s")]
     NonFiniteState { time: f64 },
+    /// A state vector set by the importer (model exchange) that the model
+    /// cannot take; `index` is the element's position in the state vector.
+    #[error("continuous state {index} = {value}: {reason}")]
+    UnusableState {
+        index: usize,
+        value: f64,
+        reason: &'static str,
+    },
     #[error(
         "more than {steps} internal steps in one advance from t = {time} s (the work budget, docs/limits.md): the gait is probably unresolved (a wavelength of a few cells, or a shape that folds the body); the state is kept at t = {time} s"
     )]

@@ -254,7 +254,8 @@ impl<M: Model> Instance<M> {
         match self.clock.state {
             State::Instantiated => Ok(Phase::Instantiated),
             State::InitializationMode => Ok(Phase::Initialization),
-            State::StepComplete | State::EventMode => Ok(Phase::StepComplete),
+            State::StepComplete => Ok(Phase::StepComplete),
+            State::EventMode => Ok(Phase::Event),
             State::ContinuousTimeMode => Ok(Phase::ContinuousTime),
             other => Err(self.reject(format_args!("cannot set values in state {other:?}"))),
         }

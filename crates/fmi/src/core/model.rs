@@ -31,10 +31,13 @@ pub enum ValueType {
 pub enum Phase {
     Instantiated,
     Initialization,
-    /// At a communication point, after initialisation (and in model
-    /// exchange's event mode).
+    /// At a communication point of co-simulation, after initialisation.
     StepComplete,
-    /// Model exchange's continuous-time mode: only continuous inputs may change.
+    /// Model exchange's event mode: what a communication point allows, and the
+    /// continuous states (the Reference FMUs accept a state set there).
+    Event,
+    /// Model exchange's continuous-time mode: only continuous inputs and the
+    /// continuous states may change.
     ContinuousTime,
 }
 

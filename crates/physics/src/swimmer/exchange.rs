@@ -20,7 +20,7 @@ use crate::gait::N_FILTERS;
 use crate::kinematics::Shape;
 use crate::math::Real;
 use crate::outputs::Outputs;
-use crate::params::Params;
+use crate::params::{GaitInputs, Params};
 
 /// The phase step between two cycle samples, rad.
 pub const SAMPLE_LEVEL: f64 = std::f64::consts::TAU / SAMPLES_PER_CYCLE as f64;
@@ -28,6 +28,47 @@ pub const SAMPLE_LEVEL: f64 = std::f64::consts::TAU / SAMPLES_PER_CYCLE as f64;
 /// The phase-level index just at or below `phase` (the last sample passed).
 pub fn sample_index(phase: f64) -> i64 {
     libm::floor(phase / SAMPLE_LEVEL) as i64
+}
+
+/// The range of the orientation quaternion's norm that a state vector may
+/// have. The dynamics take the unit quaternion in its direction (docs/model.md,
+/// the head's state), so an importer's solver may let the norm drift; a norm
+/// near zero has no direction, and one far from 1 means the solver has lost
+/// the attitude.
+pub const QUATERNION_NORM: std::ops::RangeInclusive<f64> = 0.5..=2.0;
+
+/// Refuses a state vector of the wrong length, with a non-finite element, or
+/// whose quaternion has a norm outside [`QUATERNION_NORM`]; the error names
+/// the offending element by its index in the state vector.
+pub fn check_state(y: &[f64]) -> Result<(), ModelError> {
+    if y.len() != state::LEN {
+        return Err(ModelError::InvalidInput {
+            name: "continuous states (count)",
+            value: y.len() as f64,
+            reason: "must equal the number of states",
+        });
+    }
+    if let Some(index) = y.iter().position(|v| !v.is_finite()) {
+        return Err(ModelError::UnusableState {
+            index,
+            value: y[index],
+            reason: "must be finite",
+        });
+    }
+    let q = &y[state::ORIENTATION..state::ORIENTATION + 4];
+    let norm = libm::sqrt(q.iter().map(|c| c * c).sum::<f64>());
+    if !QUATERNION_NORM.contains(&norm) {
+        let index = state::ORIENTATION
+            + (0..4)
+                .max_by(|&a, &b| q[a].abs().total_cmp(&q[b].abs()))
+                .expect("four components");
+        return Err(ModelError::UnusableState {
+            index,
+            value: y[index],
+            reason: "gives the orientation quaternion a norm outside [0.5, 2]: no attitude",
+        });
+    }
+    Ok(())
 }
 
 /// The outputs' parts that are constant between events: their values do not
@@ -176,28 +217,42 @@ impl Swimmer {
     /// Sets the state vector (model exchange) and evaluates the right-hand
     /// side there; nothing changes on error.
     pub fn set_state(&mut self, y: &[f64]) -> Result<(), ModelError> {
-        if y.len() != state::LEN {
-            return Err(ModelError::InvalidInput {
-                name: "continuous states (count)",
-                value: y.len() as f64,
-                reason: "must equal the number of states",
-            });
-        }
-        if let Some(v) = y.iter().find(|v| !v.is_finite()) {
-            return Err(ModelError::InvalidInput {
-                name: "continuous state",
-                value: *v,
-                reason: "must be finite",
-            });
-        }
-        if y.iter()
+        let inputs = self.inputs;
+        self.set_inputs_and_state(inputs, y)
+    }
+
+    /// New inputs and a new state vector at once, with one evaluation of the
+    /// right-hand side (an importer that sets both before reading the
+    /// derivatives pays for one). A state the dynamics cannot take (see
+    /// [`check_state`]) is refused; nothing changes on error.
+    pub fn set_inputs_and_state(
+        &mut self,
+        inputs: GaitInputs,
+        y: &[f64],
+    ) -> Result<(), ModelError> {
+        inputs.validate()?;
+        check_state(y)?;
+        let unchanged = y
+            .iter()
             .zip(&self.y)
-            .all(|(a, b)| a.to_bits() == b.to_bits())
-        {
+            .all(|(a, b)| a.to_bits() == b.to_bits());
+        if unchanged && inputs == self.inputs {
             return Ok(());
         }
+        let (old_y, old_inputs) = (self.y, self.inputs);
         self.y.copy_from_slice(y);
+        self.inputs = inputs;
         self.refresh();
+        if let Some(index) = self.derivative.iter().position(|d| !d.is_finite()) {
+            self.y = old_y;
+            self.inputs = old_inputs;
+            self.refresh();
+            return Err(ModelError::UnusableState {
+                index,
+                value: y[index],
+                reason: "the dynamics are not finite there (the derivative of this state is not a number)",
+            });
+        }
         Ok(())
     }
 
@@ -235,7 +290,6 @@ impl Swimmer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::GaitInputs;
 
     /// A seed on the head's states only takes the shape over f64; its derivative is
     /// that of the whole dual evaluation to rounding (the dual shape's values differ
