@@ -4,7 +4,8 @@
 #   1. builds target/fmu/EelSwimmer.fmu and runs its default experiment (fmu-build),
 #   2. the Rust tests of the whole workspace, in release (importer tests load the FMU),
 #   3. the memory check of the packaged library under valgrind (tests/valgrind/run.sh),
-#   4. the Python tests (fmpy) in .venv, created and filled from tests/python/requirements.txt,
+#   4. the Python tests (fmpy, CasADi) in .venv, created and filled from
+#      tests/python/requirements.txt, with the project's package (python/) installed,
 #      each file in its own process (tests/python/run_each.sh), then one short run through
 #      each of fmpy, libcosim and pythonfmu under valgrind (tests/valgrind/python.sh, with
 #      Debian's python3 in a venv of its own under $EELSWIMMER_TOOLS),
@@ -28,6 +29,8 @@ if [[ ! -x .venv/bin/python ]]; then
     python3 -m venv .venv
 fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
+# The project's Python package (python/), as a user installs it.
+.venv/bin/python -m pip install --quiet --disable-pip-version-check --no-deps --force-reinstall ./python
 
 scripts/install-fmi-sim.sh
 export FMI_SIM="${EELSWIMMER_TOOLS:-$HOME/.cache/eelswimmer-tools}/bin/fmi-sim"
