@@ -15,18 +15,21 @@ ACCEPT_RADIUS of it horizontally (or passes its normal plane). The cost is the
 squared error of every period's mean heading and mean depth (the means over a gait
 period remove the beat oscillation), with a small weight on command changes.
 
-The survey pattern (relative to where the controller takes over): a leg along x,
-a turn to +90 degrees with a dive to -0.5 m, a short leg, a turn to 180 degrees, a
-leg back, and a climb to -0.2 m on the last leg.
+The survey pattern (relative to where the controller takes over): a 5 m leg along x,
+a turn to +90 degrees and a 3 m leg diving to -0.5 m, a turn to 180 degrees and a
+4 m leg back, and a climb to -0.2 m on the last 2 m.
 
     .venv/bin/python examples/mpc.py [--fmu target/fmu/EelSwimmer.fmu] [--out out]
-        [--horizon 4] [--cells 24] [--steps 10] [--iterations 4] [--quick]
+        [--horizon 3] [--cells 16] [--steps 8] [--iterations 3] [--quick]
 
 writes out/mpc.png and out/mpc.json: the path against the waypoints, heading, depth
 and commands, and the solve time of every control step against the control period
 (one gait period, 0.75 s). Reported: the cross-track error (distance of the nose from
 the pattern's polyline) and the solve times. --quick flies the first leg's start
-(six control steps) for the tests.
+(six control steps) for the tests. The defaults are chosen so that every solve fits in
+the control period on one core of the machine the README's figures come from: a
+horizon of three periods, a controller model of 16 cells with 8 RK4 steps per period
+(the plant has 100 cells), and at most three IPOPT iterations per solve.
 """
 from __future__ import annotations
 
@@ -44,9 +47,9 @@ import shooting as sh
 ACCEPT_RADIUS = 0.6  # m: a waypoint is passed within this horizontal distance
 STRAIGHT_BEATS = 8  # gait periods of straight swimming before the controller takes over
 # The pattern, relative to the nose's position when the controller takes over (m).
-PATTERN = [(4.0, 0.0, 0.0), (4.0, 2.5, -0.5), (5.0, 2.5, -0.5), (5.0, 4.0, -0.5),
-           (1.0, 4.0, -0.5), (-1.0, 4.0, -0.2)]
+PATTERN = [(5.0, 0.0, 0.0), (5.0, 3.0, -0.5), (1.0, 3.0, -0.5), (-1.0, 3.0, -0.2)]
 DEPTH_WEIGHT = 10.0  # per m^2, against 1 per rad^2 of heading
+PITCH_WEIGHT = 5.0  # on the last period's mean sine of the pitch: level out by the horizon's end
 COMMAND_WEIGHT = 1e-2
 
 
@@ -95,7 +98,11 @@ class Controller:
         self.depth_ref = p.opti.parameter()
         c, s = self.direction[0], self.direction[1]
         heading_error = ca.atan2(c * p.M[1, :] - s * p.M[0, :], c * p.M[0, :] + s * p.M[1, :])
+        # The ballast makes the pitch a lightly damped pendulum (depth_control.py): a
+        # horizon of a few periods sees a dive but not its swing; asking for a level
+        # nose at the horizon's end damps it.
         objective = (ca.sumsqr(heading_error) + DEPTH_WEIGHT * ca.sumsqr(p.M[2, :] - self.depth_ref)
+                     + PITCH_WEIGHT * p.M[3, -1] ** 2
                      + COMMAND_WEIGHT * ca.sumsqr(p.W[:, 1:] - p.W[:, :-1]))
         p.opti.minimize(objective)
         p.solver_options[1].update({"warm_start_init_point": "yes", "acceptable_iter": 1})
@@ -134,6 +141,7 @@ def run(fmu: str, horizon: int, cells: int, steps: int, iterations: int, quick: 
         wall = time.perf_counter() - wall
         turn, dive = sol.commands[0]
         solves.append({"time": plant.swimmer.time, "wall_s": wall, "iterations": sol.iterations,
+                       "time_split_s": sh.timing(sol.stats, sol.wall),
                        "status": sol.status, "waypoint": guidance.active, "turn": float(turn),
                        "dive": float(dive), "heading_ref": refs[0], "depth_ref": refs[1]})
         plant.fly(float(turn), float(dive), sh.PERIOD)
@@ -198,10 +206,10 @@ def main(argv=None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--fmu", default=str(sh.DEFAULT_FMU))
     parser.add_argument("--out", default="out")
-    parser.add_argument("--horizon", type=int, default=4)
-    parser.add_argument("--cells", type=int, default=24)
-    parser.add_argument("--steps", type=int, default=10)
-    parser.add_argument("--iterations", type=int, default=4)
+    parser.add_argument("--horizon", type=int, default=3)
+    parser.add_argument("--cells", type=int, default=16)
+    parser.add_argument("--steps", type=int, default=8)
+    parser.add_argument("--iterations", type=int, default=3)
     parser.add_argument("--quick", action="store_true", help="six control steps, for the tests")
     args = parser.parse_args(argv)
     out = Path(args.out)

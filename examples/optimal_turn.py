@@ -9,8 +9,8 @@ examples/heading_control.py, so every manoeuvre starts from the same plant state
 (a) turn to +90 degrees and hold it in minimum time: the fewest periods K after which
     every period's mean heading stays within the planning tolerance of the target up
     to the end of the horizon (an exact-penalty problem, the summed distance outside
-    the band, gives a first K; K is then lowered while the problem "within the band
-    from period K on" stays feasible for IPOPT);
+    the band, gives a feasible K; K is then lowered while IPOPT finds the problem
+    "within the band from period K on" feasible in 40 iterations);
 (b) the same turn in a fixed time, K of (a) plus two periods, with the least actuation
     energy (the state energy.actuation at the horizon's end);
 (c) in 3-D, change depth by -0.5 m while the heading stays within the tolerance, in
@@ -168,33 +168,32 @@ def earliest_reach(model: sh.Model, x0: np.ndarray, horizon: int, target: float,
 
 def minimum_time(model: sh.Model, x0: np.ndarray, horizon: int, target: float,
                  z_target: float | None = None) -> tuple[int, sh.Solution, list]:
-    """The fewest periods K after which the means stay within their bands: from the
-    exact-penalty problem's reach, the feasibility problem `tracking_problem(K)` is
-    solved (warm-started) and K lowered while it stays feasible (each attempt capped
-    at 60 iterations); returns K, its solution and every attempt."""
-    reach, guess = earliest_reach(model, x0, horizon, target, z_target)
-    attempts, best = [], None
+    """The fewest periods K after which the means stay within their bands: the
+    exact-penalty problem's solution settles from some K (and is feasible for it);
+    K is then lowered while IPOPT finds the problem "within the bands from period K
+    on" feasible within 40 iterations. Returns K, the last feasible solution and every
+    attempt."""
+    reach, best = earliest_reach(model, x0, horizon, target, z_target)
+    attempts = [{"reach_periods": reach, "status": f"exact penalty: {best.status}",
+                 "iterations": best.iterations, "wall_s": best.wall}]
     dive = z_target is not None
-    while reach >= (1 if dive else 0):
-        problem = tracking_problem(model, horizon, target, reach, dive=dive, z_target=z_target,
-                                   max_iter=150 if best is None else 60)
-        problem.warm_start(x0, guess.commands)
+    while reach > 0:
+        problem = tracking_problem(model, horizon, target, reach - 1, dive=dive, z_target=z_target,
+                                   max_iter=40)
+        problem.warm_start(x0, best.commands)
         sol = problem.solve(x0)
-        attempts.append({"reach_periods": reach, "status": sol.status, "iterations": sol.iterations,
+        attempts.append({"reach_periods": reach - 1, "status": sol.status, "iterations": sol.iterations,
                          "wall_s": sol.wall})
-        print(f"  reach in {reach} periods: {sol.status} ({sol.iterations} iterations, {sol.wall:.1f} s)")
+        print(f"  reach in {reach - 1} periods: {sol.status} ({sol.iterations} iterations, {sol.wall:.1f} s)")
         if not sol.success:
             break
-        best, guess = (reach, sol), sol
-        reach -= 1
-    if best is None:
-        raise RuntimeError(f"the exact-penalty reach is not feasible: {attempts}")
-    return best[0], best[1], attempts
+        reach, best = reach - 1, sol
+    return reach, best, attempts
 
 
 def solve_report(sol: sh.Solution) -> dict:
     return {"status": sol.status, "iterations": sol.iterations, "wall_s": sol.wall,
-            "time_split_s": sh.timing(sol.stats),
+            "time_split_s": sh.timing(sol.stats, sol.wall),
             "commands": sol.commands.tolist(), "model_means": sol.means.tolist()}
 
 

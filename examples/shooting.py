@@ -47,9 +47,10 @@ def heading_and_depth(x):
 def direction_and_depth(x):
     """What an interval averages for guidance in any direction: the horizontal nose
     direction (x and y components of the unit nose vector; their mean's angle is the
-    period's circular mean heading, free of any branch of the angle) and z (m)."""
+    period's circular mean heading, free of any branch of the angle), z (m), and the
+    nose vector's vertical component (the sine of the pitch)."""
     nose = ec.nose_direction(x)
-    return ca.vertcat(nose[0], nose[1], x[ec.POSITION + 2])
+    return ca.vertcat(nose[0], nose[1], x[ec.POSITION + 2], nose[2])
 
 
 @dataclass
@@ -155,17 +156,14 @@ def rollout(F: ca.Function, x_start: np.ndarray, commands: np.ndarray):
     return np.array(xs), np.array(ms)
 
 
-def timing(stats: dict) -> dict:
-    """Where a solve's wall time went, s: CasADi's own counters of the NLP functions
-    (each evaluates the FMU's ODE through the shooting intervals: nlp_g the
-    constraints, i.e. right-hand sides; nlp_jac_g their Jacobian, i.e. directional
-    derivatives) and the rest (IPOPT's linear algebra and CasADi's overhead)."""
-    parts = {k: stats[k]["t_wall"] for k in stats if k.startswith("nlp_") and isinstance(stats[k], dict)
-             and "t_wall" in stats[k]}
-    calls = {k: stats[k].get("n_call", 0) for k in parts}
-    total = stats.get("t_wall_total", sum(parts.values()))
-    return {"total": total, **{f"{k} ({calls[k]} calls)": v for k, v in parts.items()},
-            "ipopt and overhead": total - sum(parts.values())}
+def timing(stats: dict, wall: float) -> dict:
+    """Where a solve's wall time went, s: CasADi's counters of the NLP's functions,
+    each with its number of calls (nlp_g evaluates the shooting intervals, i.e. the
+    FMU's right-hand sides; nlp_jac_g their Jacobians, i.e. the FMU's directional
+    derivatives), and the rest: IPOPT's own work and CasADi's overhead."""
+    parts = {k[len("t_wall_"):]: v for k, v in stats.items() if k.startswith("t_wall_nlp_")}
+    out = {f"{k} ({stats.get('n_call_' + k, 0)} calls)": v for k, v in parts.items() if v > 0}
+    return {"total": wall, **out, "ipopt and overhead": wall - sum(parts.values())}
 
 
 class Plant:
