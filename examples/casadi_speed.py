@@ -8,7 +8,9 @@ fmi2GetDerivatives, and fmi2GetDirectionalDerivative). A benchmark, not a test:
 Every call is at a new state (a state component nudged each time), so that the FMU
 evaluates its right-hand side on every call, as inside an integrator. Prints
 microseconds per call, best of five rounds, on the default planar gait and on the
-helix (gait.pitch_amplitude 0.08, gait.pitch_phase pi/2), N = 100 cells.
+helix (gait.pitch_amplitude 0.08, gait.pitch_phase pi/2), N = 100 cells, both from
+Python (which adds its own call overhead on both sides) and, for the ODE, inside a
+CVODES integrator over one gait period (CasADi's own counters, no Python).
 """
 from __future__ import annotations
 
@@ -91,10 +93,18 @@ def through_casadi(fmu: str, x0: np.ndarray, inputs: dict, repeat: int) -> dict:
         x[0] = x0[0] + 1e-9 * (i % 7)
         buffers["jv"] = fwd(x, u, 0, seed, zero_u)
 
+    # Inside an integrator, without Python's call overhead: CVODES's own counters of
+    # its ODE evaluations over one gait period.
+    xs = ca.MX.sym("x", STATE_COUNT)
+    cvodes = ca.integrator("F", "cvodes", {"x": xs, "ode": f(xs, u)}, 0.0, 0.75,
+                           {"reltol": 1e-8, "abstol": 1e-10, **ec.FORWARD})
+    cvodes(x0=x0)
+    stats = cvodes.stats()
+    in_integrator = {"ode_in_cvodes_us": stats["t_wall_daeF"] / stats["n_call_daeF"] * 1e6}
     # A full Jacobian with respect to x and u (CasADi colours the declared sparsity).
     jac = f.jacobian()
     full = {"jacobian_ms": best_of(3, max(1, repeat // 100), lambda i: jac(x, u, 0)) / 1e3}
-    return {"ode_us": best_of(5, repeat, ode), "jvp_us": best_of(5, repeat, jvp), **full}
+    return {"ode_us": best_of(5, repeat, ode), "jvp_us": best_of(5, repeat, jvp), **full, **in_integrator}
 
 
 def main(argv=None) -> dict:
@@ -111,7 +121,8 @@ def main(argv=None) -> dict:
         cas = through_casadi(fmu, x0, inputs, args.repeat)
         results[gait] = {**bare, **cas}
         print(f"{gait}: right-hand side {bare['rhs_us']:.1f} us bare, {cas['ode_us']:.1f} us through CasADi "
-              f"(x {cas['ode_us'] / bare['rhs_us']:.2f}); right-hand side + Jacobian-vector product "
+              f"(x {cas['ode_us'] / bare['rhs_us']:.2f}; {cas['ode_in_cvodes_us']:.1f} us inside a CVODES "
+              "integrator, without Python); right-hand side + Jacobian-vector product "
               f"{bare['rhs_and_jvp_us']:.1f} us bare, {cas['jvp_us']:.1f} us through CasADi "
               f"(x {cas['jvp_us'] / bare['rhs_and_jvp_us']:.2f}); full 67 x 91 Jacobian through CasADi "
               f"{cas['jacobian_ms']:.2f} ms")

@@ -195,7 +195,7 @@ def plot(result: dict, path: Path) -> None:
     ax_t.bar(st, [s["wall_s"] for s in solves], width=0.5 * sh.PERIOD, label="solve time")
     ax_t.axhline(sh.PERIOD, color="r", lw=1.0, label=f"control period {sh.PERIOD:.2f} s")
     ax_t.set(xlabel="time (s)", ylabel="s", title=f"Solve time per control step (horizon "
-             f"{result['horizon_periods']} periods, at most {result['max_ipopt_iterations']} IPOPT iterations)")
+             f"{result['horizon_periods']}, <= {result['max_ipopt_iterations']} IPOPT iterations)")
     ax_t.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
