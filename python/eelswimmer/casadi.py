@@ -76,7 +76,8 @@ def output_function(names: list[str], fmu: str | os.PathLike | None = None,
     return outputs.create(name, ["x", "u"], ["y"], FORWARD)
 
 
-#: Where the state vector holds what (docs/model.md, "State vector"): the nose
+#: Where the state vector holds what (README.md, "Model Exchange and exact
+#: directional derivatives"): the nose
 #: position r0 (m, world frame, z up), the orientation quaternion (w, x, y, z) of
 #: the head frame R0, the nose velocity (m/s) and the angular velocity (rad/s),
 #: the wave phase (rad), and the energies (J).
@@ -85,7 +86,8 @@ ENERGY_FLUID, ENERGY_ACTUATION = 62, 63
 
 
 def nose_direction(x) -> ca.MX:
-    """The unit vector the nose points along, world frame: -R0 t1 (docs/model.md),
+    """The unit vector the nose points along, world frame: n = -t1(0) (docs/model.md,
+    "Frames and conventions"),
     from the quaternion of the state vector `x` (normalised, as the FMU does)."""
     w, a, b, c = (x[ORIENTATION + i] for i in range(4))
     n2 = w * w + a * a + b * b + c * c

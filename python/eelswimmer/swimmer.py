@@ -15,7 +15,8 @@ from fmpy.fmi2 import FMU2Slave
 from .fmu import find_fmu, unzipped
 
 #: The continuous states (the model-exchange state vector), value references
-#: FIRST_STATE_VR .. FIRST_STATE_VR + STATE_COUNT - 1 (docs/fmu-interface.md).
+#: FIRST_STATE_VR .. FIRST_STATE_VR + STATE_COUNT - 1 (README.md, "Model Exchange and
+#: exact directional derivatives").
 FIRST_STATE_VR = 300
 STATE_COUNT = 67
 

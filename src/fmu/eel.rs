@@ -68,8 +68,8 @@ fn lookup(value_type: ValueType, vr: u32) -> Result<&'static Variable, String> {
         .ok_or_else(|| format!("unknown {value_type:?} value reference {vr}"))
 }
 
-/// Whether `v` may be set in `phase` (FMI 2.0 section 4.2.4, docs/fmu-interface.md
-/// "Where to set what"): fixed parameters until initialisation ends, tunables
+/// Whether `v` may be set in `phase` (FMI 2.0 section 4.2.4; docs/importers.md,
+/// "States set with fmi2SetReal"): fixed parameters until initialisation ends, tunables
 /// and inputs at any time a set is allowed at all, and in model exchange's
 /// event and continuous-time modes the continuous states, as the Reference
 /// FMUs accept them there and importers such as CasADi set them

@@ -200,7 +200,7 @@ fn model_parameters() -> impl Iterator<Item = u32> {
 }
 
 /// What the initial value of state `i` depends on (the swimmer's initial
-/// state, docs/model.md "Initial state"): the position on `initial.x/y/z`, the
+/// state, `initial_state` in crates/physics/src/swimmer.rs): the position on `initial.x/y/z`, the
 /// orientation on the heading, pitch and roll, the velocity on those and the
 /// speed, each filter that starts at its input on that input; every other
 /// state starts at 0.

@@ -32,7 +32,7 @@ pub fn sample_index(phase: f64) -> i64 {
 
 /// The range of the orientation quaternion's norm that a state vector may
 /// have. The dynamics take the unit quaternion in its direction (docs/model.md,
-/// the head's state), so an importer's solver may let the norm drift; a norm
+/// "Frames and conventions"), so an importer's solver may let the norm drift; a norm
 /// near zero has no direction, and one far from 1 means the solver has lost
 /// the attitude.
 pub const QUATERNION_NORM: std::ops::RangeInclusive<f64> = 0.5..=2.0;
