@@ -126,7 +126,7 @@ class Swimmer:
     def deserialize(self, data: bytes):
         """A handle to the state `serialize` wrote, for `restore`."""
         blob, time = data[:-8], float(np.frombuffer(data[-8:], dtype=np.float64)[0])
-        return self.slave.deSerializeFMUState(bytearray(blob)), time
+        return self.slave.deserializeFMUState(bytes(blob)), time
 
     def close(self) -> None:
         if self._open:
