@@ -31,8 +31,7 @@ from pathlib import Path
 
 import control
 import numpy as np
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
+from eelswimmer import Swimmer
 from scipy.optimize import brentq, curve_fit
 
 from heading_pi import HeadingPI
@@ -57,40 +56,31 @@ STOP_TIME = 34.0
 
 
 class Plant:
-    """EelSwimmer.fmu as an FMI 2.0 co-simulation slave stepped by fmpy."""
+    """EelSwimmer.fmu as an FMI 2.0 co-simulation slave stepped by fmpy (through the
+    package's `eelswimmer.Swimmer`), reading OUTPUTS."""
 
     OUTPUTS = ("head.heading", "head.x", "head.y", "head.forward_speed")
 
     def __init__(self, fmu: str | Path, start_values: dict[str, float] | None = None,
-                 instance_name: str = "plant", unzipdir: str | None = None):
-        md = read_model_description(str(fmu))
-        self._unzipdir = unzipdir or extract(str(fmu))
-        self.vr = {v.name: v.valueReference for v in md.modelVariables}
-        self.slave = FMU2Slave(guid=md.guid, unzipDirectory=self._unzipdir,
-                               modelIdentifier=md.coSimulation.modelIdentifier,
-                               instanceName=instance_name)
-        self.slave.instantiate()
-        self.slave.setupExperiment(startTime=0.0)
+                 instance_name: str = "plant"):
         values = {"initial.speed": WARM_SPEED, "gait.frequency": FREQUENCY, **(start_values or {})}
-        self.set(values)
-        self.slave.enterInitializationMode()
-        self.slave.exitInitializationMode()
-        self.time = 0.0
-        self._out_vrs = [self.vr[n] for n in self.OUTPUTS]
+        self.swimmer = Swimmer(values, fmu=fmu, instance_name=instance_name)
+
+    @property
+    def time(self) -> float:
+        return self.swimmer.time
 
     def set(self, values: dict[str, float]) -> None:
-        self.slave.setReal([self.vr[n] for n in values], list(values.values()))
+        self.swimmer.set(values)
 
     def outputs(self) -> dict[str, float]:
-        return dict(zip(self.OUTPUTS, self.slave.getReal(self._out_vrs)))
+        return dict(zip(self.OUTPUTS, self.swimmer.get(self.OUTPUTS)))
 
     def step(self, h: float) -> None:
-        self.slave.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
-        self.time += h
+        self.swimmer.step(h)
 
     def close(self) -> None:
-        self.slave.terminate()
-        self.slave.freeInstance()
+        self.swimmer.close()
 
 
 def open_loop_response(fmu, turn: float, t_step: float, length: float, h: float = STEP):
