@@ -24,13 +24,33 @@ count() {
     n=$(grep -oE "[0-9]+ $1\b" <<<"$2" | grep -oE "^[0-9]+")
     echo "${n:-0}"
 }
+# The files whose tests load the FMU through CasADi run without the malloc checker:
+# CasADi opens the FMU's library so that its malloc and realloc bind to libc itself
+# (LD_DEBUG=bindings shows it), past the preloaded checker, which sees the rest of the
+# process; with the two mixed, glibc's realloc aborts inside fmi2Instantiate ("realloc():
+# invalid old size"). Without the checker the same run is clean, and under valgrind
+# memcheck too: that path runs there instead (tests/valgrind/python.sh, path casadi,
+# which fails on any invalid read, write or free).
+casadi_loads_the_fmu=(tests/python/test_casadi.py tests/python/test_optimal_control.py)
+checked() {
+    local f
+    for f in "${casadi_loads_the_fmu[@]}"; do
+        [[ $1 == "$f" ]] && return 1
+    done
+    return 0
+}
 passed=0
 failed=0
 bad=()
 for file in tests/python/test_*.py; do
     log=$(mktemp)
     status=0
-    LD_PRELOAD=$malloc_debug MALLOC_CHECK_=3 GLIBC_TUNABLES=glibc.malloc.check=3 \
+    if checked "$file"; then
+        preload=(LD_PRELOAD=$malloc_debug MALLOC_CHECK_=3 GLIBC_TUNABLES=glibc.malloc.check=3)
+    else
+        preload=()
+    fi
+    env "${preload[@]}" \
         "$python" -X faulthandler -m pytest -p no:cacheprovider "$file" "$@" 2>&1 | tee "$log"
     status=${PIPESTATUS[0]}
     summary=$(grep -E "[0-9]+ (passed|failed|errors?)\b.* in [0-9.]+s" "$log" | tail -1)

@@ -3,13 +3,16 @@
 exit-time checks. The process then exits normally, finalising the interpreter and
 unloading the native libraries, which is where the abort was once seen.
 
-    python tests/valgrind/importers.py fmpy|libcosim|pythonfmu FMU [CONTROLLER_FMU]
+    python tests/valgrind/importers.py fmpy|libcosim|pythonfmu|casadi FMU [CONTROLLER_FMU]
 
 fmpy: fmpy's own co-simulation loop (simulate_fmu), 0.5 s at 0.05 s.
 libcosim: libcosimpy (libcosim + FMI Library) steps the FMU alone, 0.5 s at 0.05 s.
 pythonfmu: libcosim runs EelSwimmer with the heading controller FMU built by pythonfmu
 (its C++ wrapper runs the controller in this process's interpreter), 0.5 s at 0.05 s;
 CONTROLLER_FMU is the controller built beforehand (pythonfmu build, not under valgrind).
+casadi: CasADi's DaeBuilder on the unzipped archive (the package eelswimmer.casadi): the
+ODE at the start state, its Jacobian (the FMU's directional derivatives) and 0.5 s of RK4
+steps of it (ten), with fmi2SetReal on the states as CasADi calls it.
 With tests/python/pythonfmu_exit.py's workaround for pythonfmu's use-after-free at exit,
 unless EELSWIMMER_PYTHONFMU_EXIT_BUG=1 (to show the bug).
 """
@@ -17,6 +20,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+# The project's package, from the checkout (the valgrind venv holds the requirements only).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
 
 STOP = 0.5
 STEP = 0.05
@@ -97,6 +102,25 @@ def run_pythonfmu(fmu, controller):
     return x
 
 
+def run_casadi(fmu):
+    import casadi as ca
+
+    from eelswimmer import casadi as ec
+
+    dae = ec.dae_builder(fmu, START)
+    f = ec.ode_function(dae)
+    x0 = ec.start_state(START, fmu)
+    u = ec.input_vector(dae, {"gait.turn_curvature": 0.3})
+    dx = f(x0, u)
+    jac = f.jacobian()(x0, u, dx)
+    assert float(ca.norm_inf(jac[0])) > 0.0, "an empty Jacobian"
+    x = ca.MX.sym("x", x0.shape[0])
+    step = ca.integrator("F", "rk", {"x": x, "ode": f(x, u)}, 0.0, STOP,
+                         {"number_of_finite_elements": 10, **ec.FORWARD})
+    xf = step(x0=x0)["xf"]
+    return float(xf[0])
+
+
 def main(argv):
     path, fmu = argv[1], argv[2]
     if path == "fmpy":
@@ -105,8 +129,10 @@ def main(argv):
         x = run_libcosim(fmu)
     elif path == "pythonfmu":
         x = run_pythonfmu(fmu, argv[3])
+    elif path == "casadi":
+        x = run_casadi(fmu)
     else:
-        raise SystemExit(f"unknown importer path {path!r} (fmpy, libcosim, pythonfmu)")
+        raise SystemExit(f"unknown importer path {path!r} (fmpy, libcosim, pythonfmu, casadi)")
     print(f"{path}: head.x = {x:.6f} m at t = {STOP} s")
 
 

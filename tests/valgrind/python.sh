@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Memory check of the Python importer paths (issue 10, item 5): one short simulation
-# of target/fmu/EelSwimmer.fmu through fmpy, through libcosim (libcosimpy) and through
-# libcosim with the pythonfmu heading controller FMU (tests/valgrind/importers.py),
+# Memory check of the Python importer paths: one short simulation of
+# target/fmu/EelSwimmer.fmu through fmpy, through libcosim (libcosimpy), through
+# libcosim with the pythonfmu heading controller FMU, and through CasADi's FMU import
+# (its ODE, Jacobian and a few RK4 steps) (tests/valgrind/importers.py),
 # each in its own Python process under valgrind memcheck, from start to the end of
 # interpreter finalisation and the unloading of the native libraries.
 # PYTHONMALLOC=malloc makes every Python allocation visible to memcheck; Python's own
@@ -17,7 +18,7 @@
 # build of 3.11.7 that .venv uses is not clean under memcheck by itself (`python -c
 # pass` gives 20 uninitialised-value errors from _PyLong_FromByteArray), Debian's is,
 # and the script checks that first, so that every error reported is the importers'.
-#   tests/valgrind/python.sh [PATH...]     (default: fmpy libcosim pythonfmu)
+#   tests/valgrind/python.sh [PATH...]     (default: fmpy libcosim pythonfmu casadi)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 fmu=${EELSWIMMER_FMU:-target/fmu/EelSwimmer.fmu}
@@ -40,7 +41,7 @@ python="$venv/bin/python"
 memcheck=(valgrind --tool=memcheck --error-exitcode=99 --leak-check=no
     --suppressions="$supp" --suppressions=tests/valgrind/loader.supp --num-callers=30)
 paths=("$@")
-[[ ${#paths[@]} -gt 0 ]] || paths=(fmpy libcosim pythonfmu)
+[[ ${#paths[@]} -gt 0 ]] || paths=(fmpy libcosim pythonfmu casadi)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 "$python" -m pythonfmu build -f examples/heading_controller_fmu.py examples/heading_pi.py \
