@@ -380,6 +380,17 @@ def test_depth_heading_observation_reward_and_dive_sign(make):
     assert info["dive"] == np.float32(0.4)
 
 
+def test_a_hard_dive_rolls_the_body_over_and_the_observed_roll_stays_wrapped(make):
+    env = make("EelSwimmer/DepthHeading-v0")
+    obs, _, infos, _, _ = run(env, [[0.0, 1.0]] * 120, seed=0)
+    rolls = np.array([i["roll"] for i in infos])
+    assert rolls.min() < -math.pi, "the FMU's roll is unwrapped: the dive rolled the body over"
+    assert obs.tolist() == np.array([obs[k].tolist()[:5] + [wrap_angle(r)] + obs[k].tolist()[6:]
+                                     for k, r in enumerate(rolls)], dtype=np.float32).tolist()
+    assert np.all(obs[:, 5] > -math.pi) and np.all(obs[:, 5] <= np.float32(math.pi))
+    assert all(o in env.observation_space for o in obs)
+
+
 def test_depth_heading_default_setpoints_change_in_depth_too(make):
     env = make("EelSwimmer/DepthHeading-v0", episode_seconds=30.0)
     _, _, infos, _, _ = run(env, [[0.0, 0.0]] * 600, seed=9)

@@ -9,7 +9,7 @@ is, where it points and how it bends on average, not the travelling wave along i
 A view is a square panel that follows the centre of mass (`Scene.window` metres
 across, WINDOW by default; a grid every GRID metres): from above (x right, y up) and, for the 3-D task, from the
 side (x right, z up). Each shows the nose's recent path, the time, and the task's
-marks: the set-point direction (an arrow from the centre of mass), the depth
+marks: the set-point direction (an arrow from the nose), the depth
 set-point (a dashed line), the waypoints (the active one filled).
 """
 from __future__ import annotations
@@ -146,7 +146,7 @@ def _panel(draw, font, scene: Scene, curve: np.ndarray, kind: str, origin_px) ->
         draw.line([view.px(p) for p in scene.path], fill=PATH_COLOUR, width=2)
     _body(draw, view, curve)
     if kind == "top" and scene.heading_setpoint is not None:
-        _arrow(draw, view.px(scene.body[1]), scene.heading_setpoint, ARROW * view.scale, SETPOINT_COLOUR)
+        _arrow(draw, view.px(scene.body[0]), scene.heading_setpoint, ARROW * view.scale, SETPOINT_COLOUR)
     label = "from above (x, y)" if kind == "top" else "from the side (x, z)"
     draw.text((origin_px[0] + 6, origin_px[1] + 4), label, fill=TEXT_COLOUR, font=font)
     draw.text((origin_px[0] + 6, origin_px[1] + PANEL - 16), f"grid {GRID:g} m", fill=TEXT_COLOUR, font=font)
@@ -155,12 +155,15 @@ def _panel(draw, font, scene: Scene, curve: np.ndarray, kind: str, origin_px) ->
 def draw(scene: Scene) -> np.ndarray:
     """The frame: the views side by side, PANEL px high, as an HxWx3 uint8 array."""
     image = Image.new("RGB", (PANEL * len(scene.views), PANEL), BACKGROUND)
-    canvas = ImageDraw.Draw(image)
     font = ImageFont.load_default()
     curve = body_curve(*scene.body)
     for k, kind in enumerate(scene.views):
-        _panel(canvas, font, scene, curve, kind, (k * PANEL, 0))
-        if k:
-            canvas.line([(k * PANEL, 0), (k * PANEL, PANEL)], fill=TEXT_COLOUR)
+        # A panel of its own, pasted: what leaves a view is cut off at its border.
+        panel = Image.new("RGB", (PANEL, PANEL), BACKGROUND)
+        _panel(ImageDraw.Draw(panel), font, scene, curve, kind, (0, 0))
+        image.paste(panel, (k * PANEL, 0))
+    canvas = ImageDraw.Draw(image)
+    for k in range(1, len(scene.views)):
+        canvas.line([(k * PANEL, 0), (k * PANEL, PANEL)], fill=TEXT_COLOUR)
     canvas.text((PANEL * len(scene.views) - 80, 4), f"t = {scene.time:5.2f} s", fill=TEXT_COLOUR, font=font)
     return np.asarray(image, dtype=np.uint8)
