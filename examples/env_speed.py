@@ -16,8 +16,9 @@ Each loop runs `--repeats` times, interleaved with the others, and the fastest r
 counts (the others are slowed by whatever else the machine does). The overhead column
 is (time per step - bare fmpy time per step). Since the FMU's time varies from run to
 run by more than the Python layer costs, the `no doStep` rows time the same loops with
-fmi2DoStep replaced by a no-op: the Python cost alone (fmpy's and eelswimmer's; the
-outputs read are then those of the saved state). Not a test: the numbers depend on the
+fmi2DoStep replaced by a no-op: what is left is the Python layer (fmpy's and
+eelswimmer's) and the FMU's own work in fmi2SetReal and fmi2GetReal (it evaluates its
+outputs for the new inputs: more in 3-D), the same in every loop of a row's group. Not a test: the numbers depend on the
 machine and its load.
 
     .venv/bin/python examples/env_speed.py [--fmu target/fmu/EelSwimmer.fmu] [--episodes 5] [--repeats 5] [--cpu 0]
