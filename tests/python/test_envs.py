@@ -232,6 +232,18 @@ def test_the_setpoints_option_gives_every_controller_the_same_sequence(make):
     assert easy > steered
 
 
+def test_reset_refuses_unknown_options_and_bad_setpoints_naming_them(make):
+    env = make("EelSwimmer/Heading-v0")
+    with pytest.raises(ValueError, match="setpoint"):
+        env.reset(options={"setpoint": [(0.0, 1.0)]})
+    with pytest.raises(ValueError, match="not ascending"):
+        env.reset(options={"setpoints": [(0.0, 0.0), (5.0, 1.0), (2.0, 0.5)]})
+    with pytest.raises(ValueError, match="not 2 finite numbers"):
+        env.reset(options={"setpoints": [(0.0, math.nan)]})
+    with pytest.raises(ValueError, match="waypoints"):
+        make("EelSwimmer/Waypoints-v0").reset(options={"waypoints": []})
+
+
 def test_the_episode_is_truncated_at_episode_seconds_and_then_needs_a_reset(make):
     env = make("EelSwimmer/Heading-v0", episode_seconds=1.0)
     _, rewards, infos, terminated, truncated = run(env, [[0.0]] * 100, seed=0)
