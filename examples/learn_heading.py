@@ -18,7 +18,7 @@ averaged over the last gait period stays within 5 degrees of each new set-point,
 the actuation energy.
 
     .venv/bin/python examples/learn_heading.py [--fmu target/fmu/EelSwimmer.fmu] [--out out]
-        [--generations 40] [--workers 2] [--scheduler tcp://HOST:PORT] [--seed 1] [--quick]
+        [--generations 250] [--workers 2] [--scheduler tcp://HOST:PORT] [--seed 1] [--quick]
 
 writes out/learn_heading.png (learning curve, both paths, both headings),
 out/learn_heading.json and out/policy.npz. --quick trains two generations on one short
@@ -30,6 +30,7 @@ import argparse
 import hashlib
 import json
 import math
+import os
 import tempfile
 import time
 from dataclasses import dataclass
@@ -42,8 +43,8 @@ from heading_pi import HeadingPI
 
 HIDDEN = 6
 OBSERVATIONS = 5
-TRAIN_EPISODES = 4
-TRAIN_SECONDS = 15.0
+TRAIN_EPISODES = 6
+TRAIN_SECONDS = 20.0
 EVALUATION = [(0.0, 0.0), (2.0, math.pi / 2), (12.0, -math.pi / 4)]
 EVALUATION_SECONDS = 22.0
 U_MAX = hc.U_MAX
@@ -78,9 +79,10 @@ def _fmu_file(fmu_bytes: bytes) -> str:
     key = hashlib.sha256(fmu_bytes).hexdigest()
     path = Path(tempfile.gettempdir()) / f"eelswimmer-learn-{key[:16]}.fmu"
     if not path.exists():
-        partial = path.with_suffix(".part")
+        # Workers of one machine race here: each writes its own file, then renames.
+        partial = path.with_suffix(f".{os.getpid()}.part")
         partial.write_bytes(fmu_bytes)
-        partial.rename(path)
+        os.replace(partial, path)
     return str(path)
 
 
@@ -185,7 +187,7 @@ def client_for(scheduler: str | None, workers: int):
     if scheduler:
         return Client(scheduler), None
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           dashboard_address=None)
+                           dashboard_address=":0")
     return Client(cluster), cluster
 
 
@@ -219,7 +221,7 @@ def main(argv=None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--fmu", default=str(hc.DEFAULT_FMU))
     parser.add_argument("--out", default="out")
-    parser.add_argument("--generations", type=int, default=40)
+    parser.add_argument("--generations", type=int, default=250)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--scheduler", default=None, help="tcp://HOST:PORT of an existing Dask scheduler")
     parser.add_argument("--seed", type=int, default=1)
