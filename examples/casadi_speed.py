@@ -20,10 +20,9 @@ import time
 
 import casadi as ca
 import numpy as np
-from fmpy import read_model_description
-from fmpy.fmi2 import FMU2Model, fmi2Real, fmi2ValueReference
+from fmpy.fmi2 import fmi2Real, fmi2ValueReference
 
-from eelswimmer import STATE_COUNT, FIRST_STATE_VR, find_fmu, unzipped
+from eelswimmer import STATE_COUNT, FIRST_STATE_VR, find_fmu, model_exchange
 from eelswimmer import casadi as ec
 
 HELIX = {"gait.pitch_amplitude": 0.08, "gait.pitch_phase": math.pi / 2}
@@ -42,16 +41,7 @@ def best_of(rounds: int, repeat: int, call) -> float:
 
 
 def direct(fmu: str, x0: np.ndarray, inputs: dict, repeat: int) -> dict:
-    md = read_model_description(fmu)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    m = FMU2Model(guid=md.guid, unzipDirectory=unzipped(fmu), modelIdentifier="EelSwimmer", instanceName="bare")
-    m.instantiate()
-    m.setupExperiment(startTime=0.0)
-    m.enterInitializationMode()
-    m.exitInitializationMode()
-    m.newDiscreteStates()
-    m.enterContinuousTimeMode()
-    m.setReal([vr[n] for n in inputs], list(inputs.values()))
+    m = model_exchange(fmu, inputs, instance_name="bare")
     n = STATE_COUNT
     x = (fmi2Real * n)(*x0)
     dx = (fmi2Real * n)()

@@ -23,8 +23,13 @@ complete; given up ("not_converged") at 60 cycles. Speed in L/s is
 evaluation to 1e-12.
 
 **Infeasible designs are a constraint, not a penalty**: a run the FMU refuses or
-cannot integrate ("failed") and a gait still changing after 60 cycles
-("not_converged") get the constraint value g = 1 (feasible: g = -1). NSGA-II's
+cannot integrate ("failed"), a gait still changing after 60 cycles
+("not_converged"), and a run that left the envelope where the model's results are
+trustworthy at any communication point ("outside_envelope": the FMU's doStep answered
+fmi2Warning, docs/limits.md: too few cells per wavelength, a folded or coiled body, or
+a cycle faster than 2 L/s, above the model's calibration; `eel optimize` applies no
+such constraint, and its optimum is inside) get the constraint value g = 1
+(feasible: g = -1). NSGA-II's
 constrained domination ranks every such design below every feasible one, the same
 rule as `Cost::merit` returning None in `eel optimize`; their objectives are never
 used and they never appear in a front.
@@ -151,7 +156,9 @@ OBJECTIVES = ("speed_body_lengths_per_s", "efficiency")
 class Evaluation:
     law: int
     design: tuple[float, ...]
-    status: str  # "converged", "not_converged" or "failed" (as the Rust `Status`)
+    # "converged", "not_converged" or "failed" (as the Rust `Status`), or
+    # "outside_envelope": converged, but the run left the envelope on the way.
+    status: str
     cycles: int = 0
     speed: float = math.nan  # v_bar / L, 1/s (L/s)
     efficiency: float = math.nan  # eta_f
@@ -165,6 +172,9 @@ class Evaluation:
 
 # ---------------------------------------------------------------------------------
 # One FMU run (executed on a Dask worker)
+
+FMI2_WARNING = 1  # fmi2Status
+FMI2_TRUE = 1  # noSetFMUStatePriorToCurrentPoint, as fmpy's doStep passes it
 
 _EXTRACTED: dict[str, tuple[str, object]] = {}
 
@@ -288,7 +298,7 @@ def _swim_until_stable(fmu, vr, law, design, drive: _Drive, length: float,
     h = half_period / drive.steps_per_half_period
     count_vr = vr["cycle.count"]
     metric_vrs = [vr["cycle.mean_speed"], vr["cycle.efficiency"]]
-    t, seen, previous = 0.0, 0, None
+    t, seen, previous, left_envelope = 0.0, 0, None, False
     while True:
         start = t
         for j in range(drive.steps_per_half_period):
@@ -296,7 +306,11 @@ def _swim_until_stable(fmu, vr, law, design, drive: _Drive, length: float,
             if drive.set_inputs is not None:
                 drive.set_inputs(now)
             size = (start + half_period - now) if j == drive.steps_per_half_period - 1 else h
-            fmu.doStep(currentCommunicationPoint=now, communicationStepSize=size)
+            # fmpy's doStep drops the status: call fmi2DoStep itself, which fmpy
+            # raises from from fmi2Error on. fmi2Warning: the step left the envelope
+            # (docs/limits.md).
+            status = fmu.fmi2DoStep(fmu.component, now, size, FMI2_TRUE)
+            left_envelope = left_envelope or status == FMI2_WARNING
         t = start + half_period  # the same sum of half periods as Swimmer::advance_by
         cycles = fmu.getInteger([count_vr])[0]
         if cycles == seen:
@@ -307,8 +321,10 @@ def _swim_until_stable(fmu, vr, law, design, drive: _Drive, length: float,
         previous = speed
         stable = speed > 0.0 and change <= settings.tolerance and cycles >= settings.min_cycles
         if stable or cycles >= settings.max_cycles:
-            return Evaluation(law, design, "converged" if stable else "not_converged", cycles,
-                              speed / length, eta)
+            status = "converged" if stable else "not_converged"
+            if left_envelope:
+                status = "outside_envelope"
+            return Evaluation(law, design, status, cycles, speed / length, eta)
 
 
 # ---------------------------------------------------------------------------------

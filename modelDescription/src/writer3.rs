@@ -396,28 +396,26 @@ fn model_structure(w: &mut W, md: &ModelDescription, vars: &[Variable3]) {
 /// elements' (for an array) as the FMI 2 description declares them, each known
 /// that is an array's element named by its array.
 fn output_dependencies(vr: u32) -> Option<Vec<u32>> {
-    let elements = match arrays::find(vr) {
-        Some(a) => a.element_references.clone(),
-        None => vec![vr],
-    };
-    let mut knowns = Vec::new();
-    for e in elements {
-        knowns.extend(exchange::output_dependencies(e)?);
-    }
-    Some(fmi3_knowns(knowns))
+    over_elements(vr, exchange::output_dependencies)
 }
 
 /// An FMI 3 initial unknown's dependencies on inputs and parameters
 /// (`fmu::exchange::initial_dependencies`), an array's the union of its
 /// elements', array elements named by their array.
 fn initial_dependencies(vr: u32) -> Option<Vec<u32>> {
+    over_elements(vr, exchange::initial_dependencies)
+}
+
+/// `of` for the FMI 3 variable `vr`: for an array the union over its elements
+/// (FMI 2 value references), translated to FMI 3 knowns.
+fn over_elements(vr: u32, of: fn(u32) -> Option<Vec<u32>>) -> Option<Vec<u32>> {
     let elements = match arrays::find(vr) {
         Some(a) => a.element_references.clone(),
         None => vec![vr],
     };
     let mut knowns = Vec::new();
     for e in elements {
-        knowns.extend(exchange::initial_dependencies(e)?);
+        knowns.extend(of(e)?);
     }
     Some(fmi3_knowns(knowns))
 }

@@ -8,9 +8,9 @@ environments, registered here as `EelSwimmer/Heading-v0`, `EelSwimmer/Waypoints-
 and `EelSwimmer/DepthHeading-v0` when gymnasium is installed.
 """
 from .fmu import FmuNotFound, find_fmu, unzipped
-from .swimmer import STATE_COUNT, FIRST_STATE_VR, Swimmer
+from .swimmer import STATE_COUNT, FIRST_STATE_VR, Swimmer, model_exchange
 
-__all__ = ["FmuNotFound", "find_fmu", "unzipped", "Swimmer", "STATE_COUNT", "FIRST_STATE_VR"]
+__all__ = ["FmuNotFound", "find_fmu", "unzipped", "Swimmer", "model_exchange", "STATE_COUNT", "FIRST_STATE_VR"]
 
 try:
     import gymnasium as _gymnasium  # noqa: F401

@@ -139,3 +139,29 @@ class Swimmer:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def model_exchange(fmu: str | os.PathLike | None = None, inputs: Mapping[str, float] | None = None,
+                   parameters: Mapping[str, float] | None = None, instance_name: str = "exchange"):
+    """The FMU as a model-exchange instance (fmpy's FMU2Model) in continuous-time mode
+    at t = 0, with `parameters` set before initialisation and `inputs` after: for
+    calling fmi2SetContinuousStates, fmi2GetDerivatives and
+    fmi2GetDirectionalDerivative directly. The caller terminates and frees it."""
+    from fmpy.fmi2 import FMU2Model
+
+    path = find_fmu(fmu)
+    md = read_model_description(str(path))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    m = FMU2Model(guid=md.guid, unzipDirectory=unzipped(path),
+                  modelIdentifier=md.modelExchange.modelIdentifier, instanceName=instance_name)
+    m.instantiate()
+    m.setupExperiment(startTime=0.0)
+    if parameters:
+        m.setReal([vr[n] for n in parameters], list(parameters.values()))
+    m.enterInitializationMode()
+    m.exitInitializationMode()
+    m.newDiscreteStates()
+    m.enterContinuousTimeMode()
+    if inputs:
+        m.setReal([vr[n] for n in inputs], list(inputs.values()))
+    return m

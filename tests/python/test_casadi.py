@@ -3,15 +3,12 @@ CasADi function of (x, u) is the FMU's own right-hand side bit for bit, its exac
 Jacobians (fmi2GetDirectionalDerivative) match central differences, and a CVODES
 integrator over one gait period, with forward sensitivities, reproduces the
 Co-Simulation FMU's state and its sensitivity to the turn input."""
-import ctypes
-
 import casadi as ca
 import numpy as np
 import pytest
-from fmpy import read_model_description
-from fmpy.fmi2 import FMU2Model, fmi2Real
+from fmpy.fmi2 import fmi2Real
 
-from eelswimmer import STATE_COUNT, Swimmer, unzipped
+from eelswimmer import STATE_COUNT, Swimmer, model_exchange
 from eelswimmer import casadi as ec
 
 PERIOD = 0.75  # s: the default gait's (gait.frequency 4/3 Hz)
@@ -38,17 +35,7 @@ def swimming(fmu_path):
 
 def fmu_derivatives(fmu_path, x, inputs):
     """fmi2GetDerivatives at x through fmpy's own Model Exchange calls."""
-    md = read_model_description(fmu_path)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    m = FMU2Model(guid=md.guid, unzipDirectory=unzipped(fmu_path),
-                  modelIdentifier=md.modelExchange.modelIdentifier, instanceName="me")
-    m.instantiate()
-    m.setupExperiment(startTime=0.0)
-    m.enterInitializationMode()
-    m.exitInitializationMode()
-    m.newDiscreteStates()
-    m.enterContinuousTimeMode()
-    m.setReal([vr[n] for n in inputs], list(inputs.values()))
+    m = model_exchange(fmu_path, inputs)
     m.setContinuousStates((fmi2Real * STATE_COUNT)(*x), STATE_COUNT)
     dx = (fmi2Real * STATE_COUNT)()
     m.getDerivatives(dx, STATE_COUNT)

@@ -134,6 +134,23 @@ def test_failed_and_unconverged_designs_are_infeasible(client2, fmu_bytes):
         assert out["G"][0, 0] > 0
 
 
+def test_a_design_that_leaves_the_envelope_is_infeasible(client2, fmu_bytes):
+    """A law-4 gait with large curvatures on the rear half at 2 Hz (the fast end of a
+    front run without the envelope constraint) swims faster than 2 L/s, above the
+    model's calibration: the FMU warns, and the design gets g = 1; the paper's initial
+    gait stays inside."""
+    import numpy as np
+
+    evaluator = pareto.DaskEvaluator(client2, fmu_bytes, pareto.Settings())
+    problem = pareto._problem(pareto.LAW4, evaluator)
+    fast = (0.1, 0.0, 1.2, 4.2, 4.5, 4.2, 0.4, 4.3, 2.0)
+    extreme = np.array([fast, pareto.LAW4.initial])
+    out = problem.evaluate(extreme, return_as_dictionary=True)
+    statuses = [evaluator.cache[k].status for k in evaluator.cache]
+    assert sorted(statuses) == ["converged", "outside_envelope"], statuses
+    assert out["G"][0, 0] > 0 and out["G"][1, 0] < 0
+
+
 def test_main_writes_the_csvs_and_the_picture(fmu_path, eel_binary, client2, tmp_path):
     outcome = pareto.main(["--fmu", fmu_path, "--eel", str(eel_binary), "--out", str(tmp_path),
                            "--quick", "--scheduler", client2.scheduler.address])
