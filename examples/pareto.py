@@ -90,7 +90,6 @@ import json
 import math
 import os
 import subprocess
-import tempfile
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -184,11 +183,12 @@ def _unzipped_fmu(fmu_bytes: bytes):
     (keyed by content), so a remote cluster needs no shared file system."""
     key = hashlib.sha256(fmu_bytes).hexdigest()
     if key not in _EXTRACTED:
-        from fmpy import extract, read_model_description
+        from fmpy import read_model_description
 
-        path = Path(tempfile.mkdtemp(prefix="eelswimmer-pareto-")) / "EelSwimmer.fmu"
-        path.write_bytes(fmu_bytes)
-        _EXTRACTED[key] = (extract(str(path)), read_model_description(str(path)))
+        from eelswimmer import unzipped_bytes
+
+        folder = unzipped_bytes(fmu_bytes)
+        _EXTRACTED[key] = (folder, read_model_description(str(Path(folder) / "modelDescription.xml")))
     return _EXTRACTED[key]
 
 

@@ -7,10 +7,10 @@ exchange FMU to CasADi; `eelswimmer.envs` (which needs `gymnasium`) has Gymnasiu
 environments, registered here as `EelSwimmer/Heading-v0`, `EelSwimmer/Waypoints-v0`
 and `EelSwimmer/DepthHeading-v0` when gymnasium is installed.
 """
-from .fmu import FmuNotFound, find_fmu, unzipped
+from .fmu import FmuNotFound, find_fmu, unzipped, unzipped_bytes
 from .swimmer import STATE_COUNT, FIRST_STATE_VR, Swimmer, model_exchange
 
-__all__ = ["FmuNotFound", "find_fmu", "unzipped", "Swimmer", "model_exchange", "STATE_COUNT", "FIRST_STATE_VR"]
+__all__ = ["FmuNotFound", "find_fmu", "unzipped", "unzipped_bytes", "Swimmer", "model_exchange", "STATE_COUNT", "FIRST_STATE_VR"]
 
 try:
     import gymnasium as _gymnasium  # noqa: F401

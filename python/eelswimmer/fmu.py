@@ -1,11 +1,15 @@
-"""Where the FMU is, and its unzipped folder (shared by every instance in a process)."""
+"""Where the FMU is, and its unzipped folder (one per archive content, shared by every
+process on the machine)."""
 from __future__ import annotations
 
+import hashlib
+import io
 import os
+import shutil
+import tempfile
+import zipfile
 from functools import lru_cache
 from pathlib import Path
-
-from fmpy import extract
 
 ARCHIVES = {2: Path("target/fmu/EelSwimmer.fmu"), 3: Path("target/fmu/fmi3/EelSwimmer.fmu")}
 
@@ -41,11 +45,30 @@ def find_fmu(path: str | os.PathLike | None = None, version: int = 2) -> Path:
 
 @lru_cache(maxsize=None)
 def _unzipped(resolved: str, mtime_ns: int) -> str:
-    return extract(resolved)
+    return unzipped_bytes(Path(resolved).read_bytes())
 
 
 def unzipped(fmu: str | os.PathLike) -> str:
-    """The folder the archive is unzipped into, once per archive and version of it
-    in this process (a rebuilt archive is unzipped anew)."""
+    """The folder the archive is unzipped into (see `unzipped_bytes`), looked up once
+    per archive and version of it in this process."""
     path = Path(fmu).resolve()
-    return str(_unzipped(str(path), path.stat().st_mtime_ns))
+    return _unzipped(str(path), path.stat().st_mtime_ns)
+
+
+def unzipped_bytes(archive: bytes) -> str:
+    """The folder an archive's bytes are unzipped into: one per content on the
+    machine, `eelswimmer-fmu-<sha256>` in the temporary directory, shared by every
+    process (Dask workers, vector environments), so that many processes do not each
+    leave a copy of the FMU behind. Made once: each process that finds none unzips
+    into a folder of its own and renames it into place, and the first rename wins."""
+    key = hashlib.sha256(archive).hexdigest()[:24]
+    target = Path(tempfile.gettempdir()) / f"eelswimmer-fmu-{key}"
+    if not (target / "modelDescription.xml").is_file():
+        staging = Path(tempfile.mkdtemp(prefix=f"{target.name}-", dir=target.parent))
+        with zipfile.ZipFile(io.BytesIO(archive)) as z:
+            z.extractall(staging)
+        try:
+            os.rename(staging, target)
+        except OSError:  # another process renamed its copy first
+            shutil.rmtree(staging, ignore_errors=True)
+    return str(target)

@@ -82,3 +82,20 @@ def test_the_steady_state_is_the_co_simulation_state_after_that_many_beats(fmu_p
     with Swimmer({"initial.speed": 0.75}, fmu=fmu_path) as s:
         s.advance_to(3.0)
         assert np.array(x).ravel().tobytes() == s.continuous_state().tobytes()
+
+
+def test_the_unzipped_fmu_is_one_folder_per_content_shared_by_processes(fmu_path, tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from eelswimmer import unzipped, unzipped_bytes
+
+    folder = unzipped(fmu_path)
+    assert Path(folder, "modelDescription.xml").is_file()
+    assert unzipped_bytes(Path(fmu_path).read_bytes()) == folder
+    copy = tmp_path / "copy.fmu"
+    copy.write_bytes(Path(fmu_path).read_bytes())
+    child = subprocess.run([sys.executable, "-c", "import sys, eelswimmer; print(eelswimmer.unzipped(sys.argv[1]))",
+                            str(copy)], capture_output=True, text=True, check=True)
+    assert child.stdout.strip() == folder, "another process, another path, the same content: the same folder"
