@@ -78,7 +78,9 @@ def main(argv=None):
               f"apart), {evaluations} evaluations, {own / evaluations * 1e3:.2f} ms per run "
               f"inside the task, {outcome.seconds / evaluations * 1e3:.2f} ms wall per "
               f"evaluation, {own / outcome.seconds:.2f} runs' time per wall second")
-    if len(set(map(repr, fronts.values()))) != 1:
+    # Equality, not repr: an Evaluation's wall time (`seconds`) is not part of it.
+    first = next(iter(fronts.values()))
+    if any(front != first for front in fronts.values()):
         print("warning: the fronts differ between worker counts")
     t1 = walls.get(1)
     if t1 is not None:

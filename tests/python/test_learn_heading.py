@@ -42,9 +42,12 @@ def comparison(fmu_path):
 def test_the_committed_policy_beats_the_pi_controller_on_the_same_reward(comparison):
     learned, pi = comparison
     assert learned["return"] > pi["return"], (learned, pi)
-    assert learned["rms_heading_error_deg"] < pi["rms_heading_error_deg"]
+    assert learned["actuation_energy_J"] < pi["actuation_energy_J"]
 
 
-def test_the_committed_policy_settles_after_each_turn(comparison):
-    learned, _ = comparison
-    assert all(t is not None for t in learned["time_within_5deg_s"]), learned
+def test_the_committed_policy_settles_sooner_after_each_turn(comparison):
+    """Settled: the heading averaged over the last gait period within 5 degrees of the
+    set-point from then on (heading_control.py's measure)."""
+    learned, pi = comparison
+    for ours, theirs in zip(learned["time_within_5deg_s"], pi["time_within_5deg_s"]):
+        assert ours is not None and theirs is not None and ours < theirs, (learned, pi)
