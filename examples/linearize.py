@@ -39,9 +39,10 @@ from pathlib import Path
 
 import control
 import numpy as np
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Model
+from fmpy import read_model_description
 from scipy.integrate import solve_ivp
+
+from eelswimmer import model_exchange
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_FMU = ROOT / "target" / "fmu" / "EelSwimmer.fmu"
@@ -70,29 +71,13 @@ class Exchange:
 
     def __init__(self, fmu: Path, start_values: dict[str, float] | None = None):
         self.md = read_model_description(str(fmu))
-        self.unzipped = extract(str(fmu))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.states = [d.variable.derivative.valueReference for d in self.md.derivatives]
         self.derivatives = [d.variable.valueReference for d in self.md.derivatives]
         self.inputs = [v.valueReference for v in self.md.modelVariables if v.causality == "input"]
         self.input_names = [v.name for v in self.md.modelVariables if v.causality == "input"]
         self.n = len(self.states)
-        self.fmu = FMU2Model(guid=self.md.guid, unzipDirectory=self.unzipped,
-                             modelIdentifier=self.md.modelExchange.modelIdentifier,
-                             instanceName="linearize")
-        self.fmu.instantiate()
-        self.fmu.setupExperiment(startTime=0.0)
-        types = {v.name: v.type for v in self.md.modelVariables}
-        for name, value in (start_values or {}).items():
-            if types[name] == "Integer":
-                self.fmu.setInteger([self.vr[name]], [int(value)])
-            else:
-                self.fmu.setReal([self.vr[name]], [value])
-        self.fmu.enterInitializationMode()
-        self.fmu.exitInitializationMode()
-        info = self.fmu.newDiscreteStates()
-        assert not info[0], "no further event iteration expected"
-        self.fmu.enterContinuousTimeMode()
+        self.fmu = model_exchange(fmu, parameters=start_values, instance_name="linearize")
         self._x = np.zeros(self.n)
         self._dx = np.zeros(self.n)
 

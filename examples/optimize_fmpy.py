@@ -14,13 +14,12 @@ Needs fmpy and scipy (tests/python/requirements.txt).
 """
 import argparse
 import math
-import shutil
 from dataclasses import dataclass
 
 import numpy as np
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
 from scipy.optimize import minimize
+
+from eelswimmer import Swimmer
 
 # Paper table 1: bounds and initial design, in the order A (m), alpha, lambda (m), T (s).
 LOWER = (0.05, 2.5, 0.5, 0.5)
@@ -52,18 +51,18 @@ class Evaluation:
 
 
 class FmuEvaluator:
-    """Simulates designs through one extracted FMU, caching identical designs."""
+    """Simulates designs through the FMU (one eelswimmer.Swimmer each), caching
+    identical designs."""
 
     def __init__(self, fmu_path, settings=None):
         self.settings = settings or Settings()
-        self.md = read_model_description(fmu_path)
-        self.unzip_dir = extract(fmu_path)
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.fmu_path = fmu_path
         self.cache = {}
         self.history = []
 
     def close(self):
-        shutil.rmtree(self.unzip_dir, ignore_errors=True)
+        """Nothing to release: each design's instance is freed after its run (the
+        unzipped FMU is the package's one shared folder)."""
 
     def evaluate(self, design):
         key = tuple(float(x) for x in design)
@@ -75,43 +74,29 @@ class FmuEvaluator:
     def _simulate(self, design):
         amplitude, alpha, wavelength, period = design
         s = self.settings
-        fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzip_dir,
-                        modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="optimize")
-        fmu.instantiate()
+        start = {"gait.law": 1, "solver.cells": s.cells, "solver.rel_tol": s.rel_tol,
+                 "initial.speed": s.warm_start_speed, "gait.amplitude": amplitude, "gait.alpha": alpha,
+                 "gait.wavelength": wavelength, "gait.frequency": 1.0 / period}
         try:
-            fmu.setupExperiment(startTime=0.0)
-            fmu.setInteger([self.vr["gait.law"], self.vr["solver.cells"]], [1, s.cells])
-            fmu.setReal([self.vr["solver.rel_tol"], self.vr["initial.speed"]], [s.rel_tol, s.warm_start_speed])
-            fmu.setReal([self.vr[n] for n in ("gait.amplitude", "gait.alpha", "gait.wavelength", "gait.frequency")],
-                        [amplitude, alpha, wavelength, 1.0 / period])
-            fmu.enterInitializationMode()
-            fmu.exitInitializationMode()
-            return self._swim(fmu, design)
+            with Swimmer(start, fmu=self.fmu_path, instance_name="optimize") as swimmer:
+                return self._swim(swimmer, design)
         except Exception as e:  # fmpy raises on fmi2Error/fmi2Discard: the design failed
             return Evaluation(design, "failed", 0, message=str(e))
-        finally:
-            try:
-                fmu.terminate()
-            except Exception:
-                pass
-            fmu.freeInstance()
 
-    def _swim(self, fmu, design):
+    def _swim(self, swimmer, design):
         """Half a period per doStep until a cycle closes, as `Swimmer::swim_until_stable`
         in the Rust evaluation (so no step can close two cycles)."""
         s = self.settings
         half_period = 0.5 * design[3]
-        count_vr = self.vr["cycle.count"]
-        metric_vrs = [self.vr[n] for n in ("cycle.mean_speed", "cycle.efficiency", "cycle.strouhal")]
-        t, seen, previous = 0.0, 0, None
+        metrics = ("cycle.mean_speed", "cycle.efficiency", "cycle.strouhal")
+        seen, previous = 0, None
         while True:
-            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=half_period)
-            t += half_period
-            cycles = fmu.getInteger([count_vr])[0]
+            swimmer.step(half_period)
+            cycles = swimmer["cycle.count"]
             if cycles == seen:
                 continue
             seen = cycles
-            speed, eta, st = fmu.getReal(metric_vrs)
+            speed, eta, st = swimmer.get(metrics)
             change = math.inf if previous is None else abs((speed - previous) / speed)
             previous = speed
             if change <= s.tolerance and speed > 0.0 and cycles >= s.min_cycles:

@@ -28,7 +28,9 @@ def find_fmu(path: str | os.PathLike | None = None, version: int = 2) -> Path:
         found = Path(path)
         if not found.is_file():
             raise FmuNotFound(f"{found}: no such FMU")
-        return found
+        # Absolute, so that it still names the FMU from another working directory
+        # (a spawned worker's).
+        return found.resolve()
     variable = "EELSWIMMER_FMU" if version == 2 else "EELSWIMMER_FMU3"
     if os.environ.get(variable):
         return find_fmu(os.environ[variable], version)

@@ -23,6 +23,24 @@ STATE_COUNT = 67
 _SETTERS = {"Real": "setReal", "Integer": "setInteger", "Boolean": "setBoolean", "String": "setString"}
 
 
+def set_by_type(instance, variables: Mapping, values: Mapping[str, float | int | bool | str]) -> None:
+    """Sets `values` (by name; `variables` maps names to fmpy ScalarVariables) on an
+    fmpy FMU instance, each type with its own setter; a refusal raises ValueError
+    naming the values of that type."""
+    by_type: dict[str, tuple[list[int], list]] = {}
+    for name, value in values.items():
+        v = variables[name]
+        vrs, vals = by_type.setdefault(v.type, ([], []))
+        vrs.append(v.valueReference)
+        vals.append(int(value) if v.type == "Integer" else value)
+    for type_name, (vrs, vals) in by_type.items():
+        try:
+            getattr(instance, _SETTERS[type_name])(vrs, vals)
+        except Exception as e:  # fmpy raises a bare Exception with the status
+            names = [n for n in values if variables[n].type == type_name]
+            raise ValueError(f"the FMU refused {dict((n, values[n]) for n in names)}: {e}") from e
+
+
 class Swimmer:
     """An initialised swimmer, stepped with `step(h)`.
 
@@ -58,18 +76,9 @@ class Swimmer:
 
     def set(self, values: Mapping[str, float | int | bool | str]) -> None:
         """Sets variables by name, each with its type's setter."""
-        by_type: dict[str, tuple[list[int], list]] = {}
-        for name, value in values.items():
-            v = self.variable(name)
-            vrs, vals = by_type.setdefault(v.type, ([], []))
-            vrs.append(v.valueReference)
-            vals.append(value)
-        for type_name, (vrs, vals) in by_type.items():
-            try:
-                getattr(self.slave, _SETTERS[type_name])(vrs, vals)
-            except Exception as e:  # fmpy raises a bare Exception with the status
-                names = [n for n in values if self._variables[n].type == type_name]
-                raise ValueError(f"the FMU refused {dict((n, values[n]) for n in names)}: {e}") from e
+        for name in values:
+            self.variable(name)
+        set_by_type(self.slave, self._variables, values)
 
     def get(self, names: Iterable[str]) -> np.ndarray:
         """The Real (or Integer, as float) values of `names`, in order."""
@@ -151,17 +160,15 @@ def model_exchange(fmu: str | os.PathLike | None = None, inputs: Mapping[str, fl
 
     path = find_fmu(fmu)
     md = read_model_description(str(path))
-    vr = {v.name: v.valueReference for v in md.modelVariables}
+    variables = {v.name: v for v in md.modelVariables}
     m = FMU2Model(guid=md.guid, unzipDirectory=unzipped(path),
                   modelIdentifier=md.modelExchange.modelIdentifier, instanceName=instance_name)
     m.instantiate()
     m.setupExperiment(startTime=0.0)
-    if parameters:
-        m.setReal([vr[n] for n in parameters], list(parameters.values()))
+    set_by_type(m, variables, parameters or {})
     m.enterInitializationMode()
     m.exitInitializationMode()
     m.newDiscreteStates()
     m.enterContinuousTimeMode()
-    if inputs:
-        m.setReal([vr[n] for n in inputs], list(inputs.values()))
+    set_by_type(m, variables, inputs or {})
     return m
