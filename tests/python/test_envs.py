@@ -8,6 +8,7 @@ import os
 import subprocess
 import sys
 import warnings
+from pathlib import Path
 
 import gymnasium
 import numpy as np
@@ -443,9 +444,9 @@ def test_async_vector_env_in_spawned_processes_gets_the_fmu_path_and_matches_syn
                                                                                tmp_path):
     # Neither $EELSWIMMER_FMU nor a target/ folder above the working directory: the
     # processes can only know the FMU from the keyword.
+    fmu = str(Path(fmu_path).resolve())  # before leaving the directory it may be relative to
     monkeypatch.delenv("EELSWIMMER_FMU", raising=False)
     monkeypatch.chdir(tmp_path)
-    fmu = os.path.abspath(fmu_path)
     actions = np.random.default_rng(4).uniform(-1, 1, (25, 2, 1)).astype(np.float32)
     results = {}
     for mode in ("async", "sync"):
