@@ -18,7 +18,6 @@ initialisation), so `dae.start(dae.x())` is all zeros: `start_state` and
 from __future__ import annotations
 
 import os
-from pathlib import Path
 from typing import Mapping
 
 import casadi as ca
@@ -155,8 +154,3 @@ def steady_state(beats: int = 4, parameters: Mapping[str, float] | None = None,
         period = 1.0 / s["gait.frequency"]
         s.advance_to(beats * period)
         return ca.DM(s.continuous_state()), s.time
-
-
-def fmu_path(fmu: str | os.PathLike | None = None) -> Path:
-    """The FMI 2 archive these helpers use."""
-    return find_fmu(fmu)

@@ -66,6 +66,15 @@ def test_the_ode_is_the_fmus_right_hand_side_bit_for_bit(dae, f, fmu_path, swimm
         assert np.array_equal(ode, expected)
 
 
+def test_an_output_function_reads_the_named_outputs_at_the_state_given(dae, fmu_path):
+    start = {"initial.x": 1.5, "initial.heading": 0.3}
+    x0 = ec.start_state(start, fmu_path)
+    h = ec.output_function(["head.x", "head.heading"], fmu_path)
+    assert np.array(h(x0, ec.input_vector(dae))).ravel() == pytest.approx([1.5, 0.3], abs=1e-12)
+    with pytest.raises(KeyError, match="cycle.count"):
+        ec.output_function(["cycle.count"], fmu_path)
+
+
 def test_a_state_the_model_cannot_take_fails_the_evaluation(dae, f):
     with pytest.raises(RuntimeError, match="Evaluation failed"):
         f(np.zeros(67), ec.input_vector(dae))
