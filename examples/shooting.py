@@ -14,7 +14,6 @@ is always flown on the plant, and every figure reported is the plant's.
 """
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -219,11 +218,3 @@ def settling(t: np.ndarray, signal: np.ndarray, target: float, tolerance: float,
     outside = np.nonzero(~inside)[0]
     first = 0 if outside.size == 0 else outside[-1] + 1
     return float(t[seg][first] - start)
-
-
-def degrees(a) -> np.ndarray:
-    return np.degrees(np.asarray(a))
-
-
-def wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))
