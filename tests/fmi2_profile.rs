@@ -5,7 +5,7 @@
 //! instance usable again after a reset.
 mod common;
 
-use std::ffi::{CString, c_char};
+use std::ffi::{CString, c_char, c_int};
 use std::path::{Path, PathBuf};
 
 use common::*;
@@ -33,6 +33,11 @@ fn scratch_dir(what: &str) -> PathBuf {
 
 /// A co-simulation instance told that its resources are at `resources` (a file URI).
 fn instance_with_resources(resources: &Path) -> Instance {
+    instance_of_type_with_resources(CO_SIMULATION, resources)
+}
+
+/// An instance of `fmu_type` told that its resources are at `resources`.
+fn instance_of_type_with_resources(fmu_type: c_int, resources: &Path) -> Instance {
     let log = Box::new(Log::default());
     let callbacks = callbacks_for(&log);
     let name = CString::new("eel").unwrap();
@@ -43,7 +48,7 @@ fn instance_with_resources(resources: &Path) -> Instance {
     let c = unsafe {
         (api().fmi2Instantiate)(
             name.as_ptr(),
-            CO_SIMULATION,
+            fmu_type,
             guid.as_ptr(),
             uri.as_ptr(),
             &callbacks,
@@ -151,6 +156,26 @@ fn null_non_utf8_and_unknown_strings_are_refused_and_change_nothing() {
     let (s, _) = inst.get_string(&[vr("body.length")]);
     assert_eq!(s, ERROR, "body.length is a Real, not a String");
     assert!(inst.log.contains("unknown String value reference 1"));
+}
+
+/// Model exchange is told where the resources are too (both fmuTypes go through
+/// one constructor): the shipped profile loads and gives another body.
+#[test]
+fn a_shipped_profile_loads_through_model_exchange_as_through_co_simulation() {
+    let resources = unpacked_resources();
+    let tabulated = instance_of_type_with_resources(MODEL_EXCHANGE, &resources);
+    assert_eq!(tabulated.set_string(&[profile()], &["anguilliform"]), OK);
+    assert_eq!(initialise(&tabulated), OK, "{}", tabulated.log.dump());
+    let parametric = instance_of_type_with_resources(MODEL_EXCHANGE, &resources);
+    assert_eq!(initialise(&parametric), OK);
+    use eelswimmer::fmu::exchange::{FIRST_DERIVATIVE, STATES};
+    let derivatives: Vec<Vr> = (0..STATES as Vr).map(|i| FIRST_DERIVATIVE + i).collect();
+    let dx = |inst: &Instance| inst.get_real(&derivatives).1;
+    assert_ne!(
+        dx(&tabulated),
+        dx(&parametric),
+        "the profile shapes the body"
+    );
 }
 
 #[test]

@@ -745,6 +745,42 @@ fn body_profile_is_a_string_found_through_the_resource_path() {
     );
 }
 
+/// Model exchange is told where the resources are too (both FMI 3 instantiation
+/// functions go through one constructor): a shipped profile loads, and the
+/// tabulated body's initial state differs from the parametric one.
+#[test]
+fn a_shipped_profile_loads_through_model_exchange_as_through_co_simulation() {
+    let log: Box<Log> = Box::default();
+    let path = fmi3_resource_path();
+    // SAFETY: valid strings and callback; the log outlives the instance.
+    let c = unsafe {
+        (lib().fmi3InstantiateModelExchange)(
+            c"me".as_ptr(),
+            token().as_ptr(),
+            path.as_ptr(),
+            0,
+            0,
+            &*log as *const Log as *mut c_void,
+            Some(record),
+        )
+    };
+    assert!(!c.is_null(), "{:?}", log.lock().unwrap());
+    let f = Fmu { c, log };
+    let parametric = Fmu::new_me();
+    for (fmu, profile) in [(&f, c"anguilliform"), (&parametric, c"")] {
+        assert_eq!(set_strings(fmu, &[vr("body.profile")], &[profile]), OK);
+        assert_eq!(fmu.enter_init(0.0, None), OK);
+        // SAFETY: a live instance.
+        let exit = unsafe { (lib().fmi3ExitInitializationMode)(fmu.c) };
+        assert_eq!(exit, OK, "{profile:?}: {:?}", fmu.messages());
+    }
+    assert_ne!(
+        bits(&f.dx()),
+        bits(&parametric.dx()),
+        "the profile shapes the body"
+    );
+}
+
 // ---------------------------------------------------------------------------
 // Model exchange
 // ---------------------------------------------------------------------------

@@ -68,32 +68,32 @@ fn time_tolerance(a: f64, b: f64) -> f64 {
     TIME_TOLERANCE * a.abs().max(b.abs())
 }
 
+/// Which interface an instance was made for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    CoSimulation,
+    /// Initialisation ends in event mode; the importer's solver integrates the
+    /// continuous states.
+    ModelExchange,
+}
+
 impl<M: Model> Instance<M> {
-    pub fn new(logger: Logger) -> Self {
+    /// The one constructor of every instantiation function (FMI 2 Co-Simulation
+    /// and Model Exchange, FMI 3 Co-Simulation and Model Exchange), as the
+    /// Reference FMUs route each through `createModelInstance`: the model is
+    /// told where the FMU's resources are before anything else reaches it.
+    pub fn create(logger: Logger, interface: Interface, resources: Resources) -> Self {
+        let mut model = M::new();
+        model.set_resources(&resources);
         Instance {
             logger,
             clock: Clock::instantiated(),
-            model: M::new(),
+            model,
             saved: Store::default(),
             calling: "instantiation",
-            model_exchange: false,
-            resources: Err("the importer gave no resource location".into()),
+            model_exchange: interface == Interface::ModelExchange,
+            resources,
             returned_strings: Vec::new(),
-        }
-    }
-
-    /// Tells the model where the FMU's resources are (instantiation).
-    pub fn with_resources(mut self, resources: Resources) -> Self {
-        self.model.set_resources(&resources);
-        self.resources = resources;
-        self
-    }
-
-    /// An instance for model exchange: initialisation ends in event mode.
-    pub fn new_model_exchange(logger: Logger) -> Self {
-        Instance {
-            model_exchange: true,
-            ..Self::new(logger)
         }
     }
 

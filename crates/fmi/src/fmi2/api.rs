@@ -28,7 +28,7 @@ pub use crate::core::entries::{
     serialize_fmu_state, serialized_fmu_state_size, set_continuous_states, set_fmu_state, set_time,
     terminate,
 };
-use crate::core::instance::Instance;
+use crate::core::instance::{Instance, Interface};
 use crate::core::logger::{Category, LogSink, Logger};
 use crate::core::model::{CoSimulation, ValueType};
 use crate::core::status::Status;
@@ -135,15 +135,15 @@ pub unsafe fn instantiate<M: CoSimulation>(
                 M::guid()
             ));
         }
-        let instance = if model_exchange {
-            Instance::<M>::new_model_exchange(logger)
+        let interface = if model_exchange {
+            Interface::ModelExchange
         } else {
-            Instance::<M>::new(logger)
+            Interface::CoSimulation
         };
         // SAFETY: caller's guarantee on strings.
         let location = unsafe { string(resource_location) };
         let resources = crate::core::resources::from_uri(location.as_deref());
-        boundary::into_raw(instance.with_resources(resources))
+        boundary::into_raw(Instance::<M>::create(logger, interface, resources))
     });
     result.unwrap_or(std::ptr::null_mut())
 }

@@ -29,7 +29,7 @@ pub use crate::core::entries::{
     serialize_fmu_state, serialized_fmu_state_size, set_continuous_states, set_fmu_state, set_time,
     terminate,
 };
-use crate::core::instance::Instance;
+use crate::core::instance::{Instance, Interface};
 use crate::core::logger::{Category, LogSink, Logger};
 use crate::core::model::{CoSimulation, ValueType};
 use crate::core::status::Status;
@@ -186,7 +186,11 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
         let path = unsafe { string(resource_path) };
         let resources = crate::core::resources::from_path(path.as_deref());
         // Early return is never used: every step runs to its end.
-        boundary::into_raw(Instance::<M>::new(logger).with_resources(resources))
+        boundary::into_raw(Instance::<M>::create(
+            logger,
+            Interface::CoSimulation,
+            resources,
+        ))
     });
     result.unwrap_or(std::ptr::null_mut())
 }
@@ -199,7 +203,7 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
 pub unsafe fn instantiate_model_exchange<M: Fmi3Model>(
     _instance_name: fmi3String,
     token: fmi3String,
-    _resource_path: fmi3String,
+    resource_path: fmi3String,
     _visible: fmi3Boolean,
     logging_on: fmi3Boolean,
     environment: fmi3InstanceEnvironment,
@@ -216,7 +220,14 @@ pub unsafe fn instantiate_model_exchange<M: Fmi3Model>(
         if let Err(message) = unsafe { check_token::<M>(token) } {
             return refuse(message);
         }
-        boundary::into_raw(Instance::<M>::new_model_exchange(logger))
+        // SAFETY: caller's guarantee on strings.
+        let path = unsafe { string(resource_path) };
+        let resources = crate::core::resources::from_path(path.as_deref());
+        boundary::into_raw(Instance::<M>::create(
+            logger,
+            Interface::ModelExchange,
+            resources,
+        ))
     });
     result.unwrap_or(std::ptr::null_mut())
 }
