@@ -119,13 +119,18 @@ impl Fmu {
     }
 
     fn try_new_me(token: &CStr) -> (fmi3Instance, Box<Log>) {
+        Fmu::try_new_me_at(token, None)
+    }
+
+    /// A model-exchange instantiation told its resources are at `resources`.
+    fn try_new_me_at(token: &CStr, resources: Option<&CStr>) -> (fmi3Instance, Box<Log>) {
         let log: Box<Log> = Box::default();
         // SAFETY: valid strings and callback; the log outlives the instance.
         let c = unsafe {
             (lib().fmi3InstantiateModelExchange)(
                 c"me".as_ptr(),
                 token.as_ptr(),
-                null(),
+                resources.map_or(null(), CStr::as_ptr),
                 0,
                 0,
                 &*log as *const Log as *mut c_void,
@@ -750,20 +755,8 @@ fn body_profile_is_a_string_found_through_the_resource_path() {
 /// tabulated body's initial state differs from the parametric one.
 #[test]
 fn a_shipped_profile_loads_through_model_exchange_as_through_co_simulation() {
-    let log: Box<Log> = Box::default();
     let path = fmi3_resource_path();
-    // SAFETY: valid strings and callback; the log outlives the instance.
-    let c = unsafe {
-        (lib().fmi3InstantiateModelExchange)(
-            c"me".as_ptr(),
-            token().as_ptr(),
-            path.as_ptr(),
-            0,
-            0,
-            &*log as *const Log as *mut c_void,
-            Some(record),
-        )
-    };
+    let (c, log) = Fmu::try_new_me_at(&token(), Some(&path));
     assert!(!c.is_null(), "{:?}", log.lock().unwrap());
     let f = Fmu { c, log };
     let parametric = Fmu::new_me();

@@ -146,6 +146,21 @@ unsafe fn check_token<M: Fmi3Model>(token: fmi3String) -> Result<(), String> {
     ))
 }
 
+/// The instance of either instantiation function, told where its resources are.
+///
+/// # Safety
+/// `resource_path` NULL or NUL-terminated.
+unsafe fn create<M: Fmi3Model>(
+    logger: Logger,
+    interface: Interface,
+    resource_path: fmi3String,
+) -> fmi3Instance {
+    // SAFETY: the caller's guarantee on the string.
+    let path = unsafe { string(resource_path) };
+    let resources = crate::core::resources::from_path(path.as_deref());
+    boundary::into_raw(Instance::<M>::create(logger, interface, resources))
+}
+
 /// # Safety
 /// Strings NULL or NUL-terminated; `required` NULL or `n_required` elements.
 pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
@@ -182,15 +197,9 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
                  provides no intermediate update (providesIntermediateUpdate is false)"
             ));
         }
-        // SAFETY: caller's guarantee on strings.
-        let path = unsafe { string(resource_path) };
-        let resources = crate::core::resources::from_path(path.as_deref());
         // Early return is never used: every step runs to its end.
-        boundary::into_raw(Instance::<M>::create(
-            logger,
-            Interface::CoSimulation,
-            resources,
-        ))
+        // SAFETY: caller's guarantee on strings.
+        unsafe { create::<M>(logger, Interface::CoSimulation, resource_path) }
     });
     result.unwrap_or(std::ptr::null_mut())
 }
@@ -221,13 +230,7 @@ pub unsafe fn instantiate_model_exchange<M: Fmi3Model>(
             return refuse(message);
         }
         // SAFETY: caller's guarantee on strings.
-        let path = unsafe { string(resource_path) };
-        let resources = crate::core::resources::from_path(path.as_deref());
-        boundary::into_raw(Instance::<M>::create(
-            logger,
-            Interface::ModelExchange,
-            resources,
-        ))
+        unsafe { create::<M>(logger, Interface::ModelExchange, resource_path) }
     });
     result.unwrap_or(std::ptr::null_mut())
 }
