@@ -31,8 +31,17 @@ use common::*;
 use eelswimmer::fmu::variables::{Causality, VarType, Variability, Variable, variables};
 use std::path::PathBuf;
 
-/// Relative tolerance of every Real column, against the column's largest |value|.
+/// Relative tolerance of every continuous Real column, against the column's largest |value|.
 const REL_TOL: f64 = 1e-9;
+/// Relative tolerance of the discrete cycle outputs (`cycle.*`, Real). Each is computed
+/// once per cycle from sums over the accepted steps of that cycle, and at rel_tol 1e-14
+/// round-off decides whether a trial step is accepted (about a quarter are rejected), so
+/// the step sequence itself is not reproducible from one error control to another: with
+/// the frame-invariant error control (docs/model.md, "Error control") law 2's cycle
+/// efficiency moves by 1.7e-9 of its scale, and the same build moves it by 2.2e-9 when
+/// the communication points are formed as a running sum instead of k h. The continuous
+/// outputs are held to `REL_TOL`.
+const DISCRETE_REL_TOL: f64 = 5e-9;
 /// Floor of a column's scale, in its own unit: an output that is identically zero in
 /// the fixture must stay within 1e-9 * TINY of zero.
 const TINY: f64 = 1e-12;
@@ -315,6 +324,8 @@ fn vector_scale(fixture: &Table, name: &str) -> Option<f64> {
 fn compare_column(name: &str, scale: f64, times: &[f64], old: &[f64], new: &[f64]) -> ColumnReport {
     let tolerance = if is_integer(name) {
         0.0
+    } else if is_discrete(name) {
+        DISCRETE_REL_TOL * scale.max(TINY)
     } else {
         REL_TOL * scale.max(TINY)
     };

@@ -5,6 +5,8 @@
 //! at the last accepted step. No randomness and no dependence on anything but
 //! the inputs: the same calls give bit-identical results. Generic over the
 //! state's length N; it knows nothing of the model's layout.
+use std::ops::Range;
+
 use serde::{Deserialize, Serialize};
 
 use super::ModelError;
@@ -50,6 +52,33 @@ const D7: f64 = 69997945.0 / 29380423.0;
 /// Something whose state evolves by dy/dt = f(t, y).
 pub trait OdeSystem<const N: usize> {
     fn derivative(&mut self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
+
+    /// The size that each component's relative tolerance is relative to, over a
+    /// step from y0 to y1: by default the component's own larger magnitude
+    /// ([`component_sizes`], Hairer's scaling). A system whose state holds vectors
+    /// can measure each as a whole ([`vector_size`]), so that its error, and with it
+    /// the step sequence, is the same in whatever frame the vector is written.
+    fn error_sizes(&self, y0: &[f64; N], y1: &[f64; N]) -> [f64; N] {
+        component_sizes(y0, y1)
+    }
+}
+
+/// max(|y0_i|, |y1_i|) for every component.
+pub fn component_sizes<const N: usize>(y0: &[f64; N], y1: &[f64; N]) -> [f64; N] {
+    std::array::from_fn(|i| y0[i].abs().max(y1[i].abs()))
+}
+
+/// The larger Euclidean norm of the block `components` of y0 and y1: the size of a
+/// vector (or a quaternion) that the state holds as those components.
+pub fn vector_size<const N: usize>(y0: &[f64; N], y1: &[f64; N], components: Range<usize>) -> f64 {
+    let norm = |y: &[f64; N]| {
+        y[components.clone()]
+            .iter()
+            .map(|v| v * v)
+            .sum::<f64>()
+            .sqrt()
+    };
+    norm(y0).max(norm(y1))
 }
 
 /// One accepted step with its continuous extension (4th order).
@@ -159,11 +188,13 @@ impl Dopri5 {
         per_second.min(long_span) as usize
     }
 
-    /// Scaled RMS norm of the local error estimate; infinite when anything is not finite.
-    fn error_norm<const N: usize>(&self, y0: &[f64; N], y1: &[f64; N], err: &[f64; N]) -> f64 {
+    /// Scaled RMS norm of the local error estimate, each component's scale being
+    /// abs_tol + rel_tol size_i for the system's error sizes; infinite when
+    /// anything is not finite.
+    fn error_norm<const N: usize>(&self, sizes: &[f64; N], y1: &[f64; N], err: &[f64; N]) -> f64 {
         let mut sum = 0.0;
         for i in 0..N {
-            let sc = self.abs_tol + self.rel_tol * y0[i].abs().max(y1[i].abs());
+            let sc = self.abs_tol + self.rel_tol * sizes[i];
             let e = err[i] / sc;
             sum += e * e;
         }
@@ -232,7 +263,7 @@ impl Dopri5 {
                 });
             }
             let trial = self.trial(sys, *t, y, k1, h_try);
-            let norm = self.error_norm(y, &trial.y1, &trial.error);
+            let norm = self.error_norm(&sys.error_sizes(y, &trial.y1), &trial.y1, &trial.error);
             if norm <= 1.0 {
                 let t1 = if last { t_end } else { *t + h_try };
                 let dense = DenseStep::new(*t, t1, y, &trial, h_try);
@@ -402,6 +433,65 @@ mod tests {
         }
         // The continuous extension is 4th order: well inside 1e-7 at these steps.
         assert!(worst_dense < 1e-7, "{worst_dense}");
+    }
+
+    /// A decaying rotation in the plane, dy/dt = A y with A commuting with every
+    /// rotation, so that a rotated start gives the rotated solution; `AS_VECTOR` says
+    /// whether the error control measures y as one vector.
+    struct Spiral<const AS_VECTOR: bool>;
+
+    impl<const AS_VECTOR: bool> OdeSystem<2> for Spiral<AS_VECTOR> {
+        fn derivative(&mut self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+            *dy = [-0.1 * y[0] - 7.0 * y[1], 7.0 * y[0] - 0.1 * y[1]];
+        }
+
+        fn error_sizes(&self, y0: &[f64; 2], y1: &[f64; 2]) -> [f64; 2] {
+            if AS_VECTOR {
+                [vector_size(y0, y1, 0..2); 2]
+            } else {
+                component_sizes(y0, y1)
+            }
+        }
+    }
+
+    /// Integrates the spiral from the unit vector at `angle` to t = 3 s: the end
+    /// state turned back by `angle`, and the accepted and rejected steps.
+    fn spiral_from<const AS_VECTOR: bool>(angle: f64) -> ([f64; 2], u64, u64) {
+        let mut integ = Dopri5::new(1e-8, 1e-11, 1.0);
+        let (mut t, mut y) = (0.0, [angle.cos(), angle.sin()]);
+        let mut k1 = [0.0; 2];
+        Spiral::<AS_VECTOR>.derivative(t, &y, &mut k1);
+        integ
+            .advance(
+                &mut Spiral::<AS_VECTOR>,
+                &mut t,
+                &mut y,
+                &mut k1,
+                3.0,
+                |_, _| {},
+            )
+            .unwrap();
+        let (c, s) = (angle.cos(), angle.sin());
+        let back = [c * y[0] + s * y[1], -s * y[0] + c * y[1]];
+        (back, integ.accepted_steps, integ.rejected_steps)
+    }
+
+    #[test]
+    fn a_vector_measured_by_its_norm_takes_the_same_steps_in_any_frame() {
+        let (reference, accepted, rejected) = spiral_from::<true>(0.0);
+        for angle in [0.3, 1.0, 2.2] {
+            let (turned, a, r) = spiral_from::<true>(angle);
+            assert_eq!((a, r), (accepted, rejected), "at {angle} rad");
+            let gap = (turned[0] - reference[0]).hypot(turned[1] - reference[1]);
+            assert!(gap < 1e-13, "{gap} at {angle} rad");
+        }
+        // Scaled component by component, the steps depend on the frame.
+        let plain = [0.0, 0.3, 1.0, 2.2].map(spiral_from::<false>);
+        assert!(
+            plain
+                .iter()
+                .any(|run| (run.1, run.2) != (plain[0].1, plain[0].2))
+        );
     }
 
     #[test]

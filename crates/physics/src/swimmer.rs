@@ -13,7 +13,7 @@ use super::dynamics::{Dynamics, Evaluation, State, state};
 use super::envelope::Envelope;
 use super::gait::{self, N_FILTERS};
 use super::geometry::half_axes;
-use super::integrator::{Dopri5, OdeSystem};
+use super::integrator::{self, Dopri5, OdeSystem};
 use super::kinematics::HeadState;
 use super::loads;
 use super::math::{Mat3, Quat, Real, Vec3};
@@ -35,6 +35,34 @@ struct HeldInputs<'a> {
 impl OdeSystem<{ state::LEN }> for HeldInputs<'_> {
     fn derivative(&mut self, _t: f64, y: &State, dy: &mut State) {
         self.latest = Some(self.dynamics.evaluate(y, &self.targets, dy));
+    }
+
+    /// Frame-independent error sizes (docs/model.md, "Error control"): the head's velocity, its
+    /// angular velocity and its quaternion are each measured by their norm, and the
+    /// two positions (the head's, the water's displacement) by the body length, so
+    /// that a rotated or a translated problem takes the same steps and a swimmer
+    /// meets the tolerance at every heading alike. (Scaled component by component,
+    /// a swimmer heading along x had its lateral position held to rel_tol |y|, far
+    /// tighter than one heading at 45 degrees.)
+    fn error_sizes(&self, y0: &State, y1: &State) -> State {
+        let mut sizes = integrator::component_sizes(y0, y1);
+        let vector = |start: usize, len: usize| integrator::vector_size(y0, y1, start..start + len);
+        let length_m = self.dynamics.geom.length;
+        let blocks = [
+            (state::POSITION, 3, length_m),
+            (state::ORIENTATION, 4, vector(state::ORIENTATION, 4)),
+            (state::VELOCITY, 3, vector(state::VELOCITY, 3)),
+            (
+                state::ANGULAR_VELOCITY,
+                3,
+                vector(state::ANGULAR_VELOCITY, 3),
+            ),
+            (state::WATER_DISPLACEMENT, 3, length_m),
+        ];
+        for (start, len, size) in blocks {
+            sizes[start..start + len].fill(size);
+        }
+        sizes
     }
 }
 

@@ -111,11 +111,16 @@ fn rotate(v: V3, yaw: f64, pitch: f64, roll: f64) -> V3 {
 fn the_rotated_problem_gives_the_rotated_motion() {
     // Gravity off: then no direction is special, and a 3-D gait started in any attitude
     // makes the same motion, rotated. The two runs integrate different state components
-    // (rotated positions, another quaternion), so their step sequences differ: they agree
-    // to the integration error, about 1e-8 of the path at rel_tol 1e-12 (the planar core
-    // differs from itself by 3e-8 between rel_tol 1e-12 and 1.1e-12).
+    // (rotated positions, another quaternion), but the error control measures each
+    // vector and the quaternion by its norm, which the rotation keeps: so both take the
+    // same steps, and they agree to round-off. (Scaled component by component, the
+    // steps differ and they agreed only to the integration error, 8e-10 of the path
+    // at rel_tol 1e-12.) At rel_tol 1e-9 the error estimate is still well above
+    // round-off; much tighter, round-off decides some steps and the sequences part.
     let (yaw, pitch, roll) = (0.7, 0.4, -1.1);
-    let mut p = tight(no_gravity());
+    let mut p = no_gravity();
+    p.solver.rel_tol = 1e-9;
+    p.solver.abs_tol = 1e-12;
     p.initial.speed = 0.3;
     let reference = record(p.clone(), helix_gait(), 6.0, 0.2);
     p.initial.heading = yaw;
@@ -133,11 +138,11 @@ fn the_rotated_problem_gives_the_rotated_motion() {
         );
         worst = worst.max(norm(sub(tb, rotate(ta, yaw, pitch, roll))) / scale);
         assert!(
-            (a.cycle_mean_speed - b.cycle_mean_speed).abs() < 1e-7 * a.cycle_mean_speed.max(1e-3)
+            (a.cycle_mean_speed - b.cycle_mean_speed).abs() < 1e-12 * a.cycle_mean_speed.max(1e-3)
         );
     }
     println!("rotation covariance: largest |r_rotated - Q r| / max |r| = {worst:e}");
-    assert!(worst < 1e-7, "{worst}");
+    assert!(worst < 1e-12, "{worst}");
 }
 
 #[test]
@@ -607,4 +612,42 @@ fn the_step_size_controller_keeps_the_helix_rejections_rare() {
         100.0 * share
     );
     assert!(share < 0.06, "{} of {trials} rejected", i.rejected_steps);
+}
+
+/// Head position error (m) and roll error (rad) after `t_end` of the helix at the
+/// default tolerances, against a run at rel_tol 1e-12, starting at `heading`.
+fn default_tolerance_error(heading: f64, t_end: f64) -> (f64, f64) {
+    let mut p = Params::default();
+    p.initial.heading = heading;
+    let at_defaults = *record(p.clone(), helix_gait(), t_end, t_end)
+        .last()
+        .unwrap();
+    let reference = *record(tight(p), helix_gait(), t_end, t_end).last().unwrap();
+    (
+        norm(sub(head(&at_defaults), head(&reference))),
+        (at_defaults.roll - reference.roll).abs(),
+    )
+}
+
+#[test]
+fn the_default_tolerance_holds_alike_at_every_heading() {
+    // Gravity is vertical, so turning the start about the vertical turns the motion:
+    // the error control measures positions by the body length and vectors and the
+    // quaternion by their norms, so both headings take the same steps and make the
+    // same error (to round-off), and that error is the one docs/model.md quotes.
+    let (position_0, roll_0) = default_tolerance_error(0.0, 30.0);
+    let (position_45, roll_45) = default_tolerance_error(std::f64::consts::FRAC_PI_4, 30.0);
+    println!(
+        "helix, 30 s at the defaults against rel_tol 1e-12: head position {position_0:.2e} m \
+         (heading 0), {position_45:.2e} m (45 degrees); roll {roll_0:.2e} rad, {roll_45:.2e} rad"
+    );
+    assert!(
+        position_0 < 1e-4 && roll_0 < 1e-5,
+        "{position_0} m, {roll_0} rad"
+    );
+    assert!(
+        (position_0 - position_45).abs() < 1e-3 * position_0,
+        "{position_45} m"
+    );
+    assert!((roll_0 - roll_45).abs() < 1e-3 * roll_0, "{roll_45} rad");
 }
