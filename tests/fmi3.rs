@@ -8,6 +8,8 @@
 #![allow(non_snake_case)]
 
 mod common;
+#[path = "recorded/mod.rs"]
+mod recorded;
 
 use std::ffi::{CStr, CString, c_void};
 use std::path::{Path, PathBuf};
@@ -1362,4 +1364,87 @@ fn state_vector_getters_in_initialization_mode_answer_the_state_as_set_so_far() 
 fn resting_state() -> [f64; STATES] {
     let swimmer = eelswimmer::Swimmer::new(Default::default(), Default::default());
     *swimmer.expect("the default swimmer").state()
+}
+
+/// The FMI 3 archive's side of the recorded outputs (`tests/recorded/mod.rs`).
+struct Fmi3(Fmu);
+
+impl Fmi3 {
+    fn initialised(f: Fmu, start: &[(&variables::Variable, f64)]) -> Fmu {
+        for &(v, value) in start {
+            let status = match v.var_type {
+                VarType::Integer => unsafe {
+                    (lib().fmi3SetInt32)(f.c, &v.value_reference, 1, &(value as i32), 1)
+                },
+                _ => f.set64(&[v.value_reference], &[value]),
+            };
+            assert_eq!(status, OK, "{} = {value}: {:?}", v.name, f.messages());
+        }
+        assert_eq!(f.enter_init(0.0, None), OK, "{:?}", f.messages());
+        assert_eq!(unsafe { (lib().fmi3ExitInitializationMode)(f.c) }, OK);
+        f
+    }
+}
+
+impl recorded::Binding for Fmi3 {
+    fn co_simulation(start: &[(&variables::Variable, f64)]) -> Self {
+        Fmi3(Fmi3::initialised(Fmu::new(), start))
+    }
+
+    fn model_exchange(start: &[(&variables::Variable, f64)]) -> Self {
+        let f = Fmi3::initialised(Fmu::new_me(), start);
+        assert_eq!(f.update(), (OK, Update::default()));
+        assert_eq!(unsafe { (lib().fmi3EnterContinuousTimeMode)(f.c) }, OK);
+        Fmi3(f)
+    }
+
+    fn set_real(&self, vr: u32, value: f64) {
+        assert_eq!(self.0.set64(&[vr], &[value]), OK, "{:?}", self.0.messages());
+    }
+
+    fn do_step(&self, t: f64, h: f64) {
+        assert_eq!(
+            self.0.step(t, h).0,
+            OK,
+            "step from {t}: {:?}",
+            self.0.messages()
+        );
+    }
+
+    fn reals(&self, vrs: &[u32]) -> Vec<f64> {
+        let (status, values) = self.0.get64(vrs, vrs.len());
+        assert_eq!(status, OK, "{:?}", self.0.messages());
+        values
+    }
+
+    fn states(&self) -> Vec<f64> {
+        self.0.x()
+    }
+
+    fn derivatives(&self) -> Vec<f64> {
+        self.0.dx()
+    }
+
+    fn set_time(&self, t: f64) {
+        assert_eq!(self.0.set_time(t), OK);
+    }
+
+    fn set_states(&self, x: &[f64]) {
+        assert_eq!(self.0.set_x(x), OK, "{:?}", self.0.messages());
+    }
+
+    fn completed_integrator_step(&self) {
+        assert_eq!(self.0.completed(), (OK, 0, 0), "{:?}", self.0.messages());
+    }
+
+    fn directional(&self, unknowns: &[u32], knowns: &[u32], seed: &[f64]) -> Vec<f64> {
+        let (status, out) = self.0.directional(unknowns, knowns, seed);
+        assert_eq!(status, OK, "{:?}", self.0.messages());
+        out
+    }
+}
+
+#[test]
+fn fmi3_outputs_are_bit_identical_to_the_recorded_ones() {
+    recorded::check(&recorded::record::<Fmi3>(), "FMI 3");
 }
