@@ -79,9 +79,9 @@ pub struct SimulateArgs {
     /// K_dive: uniform vertical curvature, 1/m (> 0 dives).
     #[arg(long, allow_negative_numbers = true)]
     pub dive_curvature: Option<f64>,
-    /// Curvature law: 1 lateral deflection (Tytell), 2 curvature wave, 3 polynomial
-    /// envelope, 4 curvature at eight control points (set in the config's [inputs]).
-    #[arg(long, allow_negative_numbers = true)]
+    // The curvature law by its code, the help listing every law (each law's inputs are
+    // set in the config's [inputs]).
+    #[arg(long, allow_negative_numbers = true, help = GaitLaw::DESCRIPTION)]
     pub law: Option<i32>,
     /// N: number of cells along the body.
     #[arg(long)]
@@ -342,18 +342,10 @@ fn metrics_report(swimmer: &Swimmer, stop: f64) -> String {
 fn gait_title(swimmer: &Swimmer, changes: usize) -> String {
     let g = swimmer.inputs();
     let law = swimmer.params().gait.law;
-    let shape = match law {
-        GaitLaw::LateralDeflection => format!("A = {} m", g.amplitude),
-        GaitLaw::CurvatureWave => format!("K0 = {} 1/m", g.curvature_amplitude),
-        GaitLaw::PolynomialEnvelope => format!(
-            "A = {} m, envelope ({}, {}, {})",
-            g.amplitude, g.envelope_c0, g.envelope_c1, g.envelope_c2
-        ),
-        GaitLaw::ControlPoints => format!("K at the control points {:?} 1/m", g.curvature),
-    };
     let mut title = format!(
-        "law {}: {shape}, alpha = {}, lambda = {} m, f = {:.4} Hz, K_turn = {} 1/m",
+        "law {}: {}, alpha = {}, lambda = {} m, f = {:.4} Hz, K_turn = {} 1/m",
         law.code(),
+        law.yaw_summary(g),
         g.alpha,
         g.wavelength,
         g.frequency,
@@ -369,22 +361,14 @@ fn gait_title(swimmer: &Swimmer, changes: usize) -> String {
 
 /// The out-of-plane inputs that are not zero, for the title.
 fn vertical_gait_terms(g: &GaitInputs, law: GaitLaw) -> String {
-    let pitch_shape = match law {
-        GaitLaw::LateralDeflection | GaitLaw::PolynomialEnvelope => ("B", g.pitch_amplitude, "m"),
-        GaitLaw::CurvatureWave => ("K0_pitch", g.pitch_curvature_amplitude, "1/m"),
-        // Law 4's pitch plane has the dive curvature alone, listed below.
-        GaitLaw::ControlPoints => ("B (unused by law 4)", 0.0, "m"),
-    };
-    let terms = [
-        pitch_shape,
+    let terms = law.pitch_summary(g).into_iter().chain([
         ("phase", g.pitch_phase, "rad"),
         ("K_dive", g.dive_curvature, "1/m"),
         ("current x", g.current_x, "m/s"),
         ("current y", g.current_y, "m/s"),
         ("current z", g.current_z, "m/s"),
-    ];
+    ]);
     terms
-        .iter()
         .filter(|(_, value, _)| *value != 0.0)
         .map(|(name, value, unit)| format!(", {name} = {value:.4} {unit}"))
         .collect()

@@ -354,7 +354,7 @@ fn law_code(p: &Params) -> f64 {
 }
 
 fn set_law(p: &mut Params, v: f64) {
-    // Range-checked by the caller against min/max 1..4 before this runs, so the
+    // Range-checked by the caller against min/max (the laws' codes) before this runs, so the
     // fallback (keeping the law) is never taken.
     p.gait.law = GaitLaw::from_code(v as i32).unwrap_or(p.gait.law);
 }
@@ -400,9 +400,9 @@ static TABLE: &[Variable] = &[
         variability: Variability::Fixed,
         start: None,
         unit: None,
-        min: Some(1.0),
-        max: Some(4.0),
-        description: "Curvature law: 1 lateral deflection (Tytell), 2 curvature wave, 3 polynomial envelope (deflection A E(X/L) sin), 4 curvature at eight control points (not-a-knot cubic spline)",
+        min: Some(GaitLaw::FIRST_CODE as f64),
+        max: Some(GaitLaw::LAST_CODE as f64),
+        description: GaitLaw::DESCRIPTION,
         access: Access::Parameter {
             get: law_code,
             set: set_law,

@@ -156,48 +156,8 @@ impl Default for HydroParams {
     }
 }
 
-/// Which curvature law drives the body (spec section 3).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum GaitLaw {
-    /// Law 1: kappa = d2y/dX2 of Tytell's lateral deflection y = A e^{alpha(X/L-1)} sin(kX - phi).
-    LateralDeflection,
-    /// Law 2: kappa = K0 e^{alpha(X/L-1)} sin(kX - phi).
-    CurvatureWave,
-    /// Law 3: kappa = d2y/dX2 of y = A E(X/L) sin(kX - phi), with the polynomial envelope
-    /// E(s) = (e0 + e1 s + e2 s^2) / (e0 + e1 + e2).
-    PolynomialEnvelope,
-    /// Law 4: kappa is the not-a-knot cubic spline through the curvatures at eight
-    /// control points X = (i - 1) L / 7.
-    ControlPoints,
-}
-
-impl GaitLaw {
-    /// The FMU's integer code: 1 to 4.
-    pub fn code(self) -> i32 {
-        match self {
-            GaitLaw::LateralDeflection => 1,
-            GaitLaw::CurvatureWave => 2,
-            GaitLaw::PolynomialEnvelope => 3,
-            GaitLaw::ControlPoints => 4,
-        }
-    }
-
-    pub fn from_code(code: i32) -> Result<Self, ModelError> {
-        match code {
-            1 => Ok(GaitLaw::LateralDeflection),
-            2 => Ok(GaitLaw::CurvatureWave),
-            3 => Ok(GaitLaw::PolynomialEnvelope),
-            4 => Ok(GaitLaw::ControlPoints),
-            _ => Err(ModelError::InvalidParameter {
-                name: "gait.law",
-                value: code as f64,
-                reason: "must be 1 (lateral deflection), 2 (curvature wave), \
-                         3 (polynomial envelope) or 4 (curvature at control points)",
-            }),
-        }
-    }
-}
+/// Which curvature law drives the body: the table of laws is in `gait/laws/mod.rs`.
+pub use super::gait::laws::GaitLaw;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
