@@ -8,9 +8,11 @@
 //! Without a communication step (or with 0), the whole span is one `advance_to`
 //! call. `EEL_GAIT=helix` swims the 3-D gait of the speed target instead (yaw and
 //! pitch waves of 0.08 m, the pitch wave a quarter period behind); `EEL_CELLS=n`
-//! sets N (100 by default). It prints the right-hand sides evaluated, so that the
-//! count divided by them and by N is the cost of one right-hand side per cell.
-use eelswimmer::{GaitInputs, Params, Swimmer};
+//! sets N (100 by default); `EEL_LAW=code` swims that gait law (1 by default) on
+//! the same inputs, with K0 = 5 1/m under law 2, Carling's linear envelope under
+//! law 3 and a fixed bend under law 4. It prints the right-hand sides evaluated, so
+//! that the count divided by them and by N is the cost of one right-hand side per cell.
+use eelswimmer::{GaitInputs, GaitLaw, Params, Swimmer};
 use std::hint::black_box;
 
 /// The part that is counted (collection is switched on inside this function only).
@@ -39,6 +41,19 @@ fn gait() -> GaitInputs {
     }
 }
 
+/// The law of `EEL_LAW` and the inputs it needs to swim.
+fn law(inputs: &mut GaitInputs) -> GaitLaw {
+    let code = std::env::var("EEL_LAW").map_or(1, |c| c.parse().expect("EEL_LAW: a law's code"));
+    let law = GaitLaw::from_code(code).expect("EEL_LAW: a law's code");
+    match code {
+        2 => inputs.curvature_amplitude = 5.0,
+        3 => (inputs.envelope_c0, inputs.envelope_c1) = (0.03125, 1.0),
+        4 => inputs.curvature = [0.0, 1.0, -2.0, 3.0, -3.0, 2.0, -1.0, 0.5],
+        _ => {}
+    }
+    law
+}
+
 fn main() {
     let arg = |i: usize| {
         std::env::args()
@@ -51,7 +66,9 @@ fn main() {
     if let Ok(n) = std::env::var("EEL_CELLS") {
         params.solver.cells = n.parse().expect("EEL_CELLS: a number of cells");
     }
-    let mut swimmer = Swimmer::new(params, gait()).expect("valid");
+    let mut inputs = gait();
+    params.gait.law = law(&mut inputs);
+    let mut swimmer = Swimmer::new(params, inputs).expect("valid");
     simulate(black_box(&mut swimmer), span, step);
     let o = swimmer.outputs();
     let integrator = swimmer.integrator();
