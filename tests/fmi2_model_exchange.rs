@@ -484,38 +484,6 @@ fn a_directional_derivative_of_an_input_or_with_respect_to_an_output_is_refused_
     assert!(inst.log.contains("200"), "{}", inst.log.dump());
 }
 
-/// The cost of a directional derivative in right-hand sides (printed, not asserted:
-/// tests never assert a wall-clock time).
-#[test]
-fn directional_derivative_cost_in_right_hand_sides() {
-    let inst = initialised_me();
-    assert_eq!(inst.continuous_time(), OK);
-    let x0 = inst.x();
-    let knowns: Vec<Vr> = (0..STATES as u32).map(|i| FIRST_STATE + i).collect();
-    let unknowns: Vec<Vr> = (0..STATES as u32).map(|i| FIRST_DERIVATIVE + i).collect();
-    let seed = vec![1.0; STATES];
-    let n = 300;
-    let start = std::time::Instant::now();
-    for k in 0..n {
-        let mut x = x0.clone();
-        x[0] += k as f64 * 1e-9;
-        assert_eq!(inst.set_x(&x), OK);
-        inst.dx();
-    }
-    let rhs = start.elapsed().as_secs_f64() / n as f64;
-    let start = std::time::Instant::now();
-    for _ in 0..n {
-        assert_eq!(inst.directional(&unknowns, &knowns, &seed).0, OK);
-    }
-    let dd = start.elapsed().as_secs_f64() / n as f64;
-    println!(
-        "right-hand side (SetContinuousStates + GetDerivatives) {:.1} us, directional derivative {:.1} us: ratio {:.2}",
-        rhs * 1e6,
-        dd * 1e6,
-        dd / rhs
-    );
-}
-
 /// Every Real input's value reference, in table order, from the variable table
 /// (an input added to the table joins every test below by itself).
 fn all_inputs() -> Vec<Vr> {
@@ -675,46 +643,6 @@ fn co_simulation_serves_the_directional_derivatives_of_model_exchange_at_the_com
     println!("co-simulation: d(outputs)/d(inputs) vs central differences: worst {worst:e} ({at})");
     assert!(worst < 1e-6, "{at}");
     assert!(exact.iter().flatten().any(|d| *d != 0.0));
-}
-
-/// The same ratio inside the model, without the C API: one dual-number evaluation
-/// (`Tangent::directional`) against one plain evaluation of the right-hand side
-/// (printed, not asserted).
-#[test]
-fn dual_evaluation_cost_in_plain_evaluations() {
-    use eelswimmer::model::dynamics::{Dynamics, state};
-    use eelswimmer::model::swimmer::{Tangent, TangentOf};
-    use eelswimmer::{GaitInputs, Params, Swimmer};
-    let params = Params::default();
-    let swimmer = Swimmer::new(params.clone(), GaitInputs::default()).unwrap();
-    let (y, u) = (*swimmer.state(), swimmer.inputs().to_array());
-    let mut plain = Dynamics::<f64>::new(&params);
-    let mut tangent = Tangent::new(&params);
-    let seed = [1.0; state::LEN];
-    let mut dy = [0.0; state::LEN];
-    let n = 500;
-    let start = std::time::Instant::now();
-    for _ in 0..n {
-        std::hint::black_box(plain.evaluate(std::hint::black_box(&y), &u, &mut dy));
-    }
-    let rhs = start.elapsed().as_secs_f64() / n as f64;
-    let start = std::time::Instant::now();
-    for _ in 0..n {
-        std::hint::black_box(tangent.directional(
-            std::hint::black_box(&y),
-            &u,
-            &seed,
-            &[0.0; eelswimmer::model::gait::N_FILTERS],
-            TangentOf::Derivatives,
-        ));
-    }
-    let dual = start.elapsed().as_secs_f64() / n as f64;
-    println!(
-        "plain evaluation {:.1} us, dual evaluation {:.1} us: ratio {:.2}",
-        rhs * 1e6,
-        dual * 1e6,
-        dual / rhs
-    );
 }
 
 #[test]
