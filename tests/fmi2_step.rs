@@ -13,7 +13,7 @@ fn outputs_of(o: &Outputs) -> Vec<f64> {
         .iter()
         .filter(|v| v.causality == Causality::Output)
         .filter_map(|v| match v.access {
-            Access::Output { get } => Some(get(o)),
+            Access::Output { get, .. } => Some(get(o)),
             _ => None,
         })
         .collect()

@@ -205,7 +205,7 @@ fn outputs_in_initialization_mode_are_the_initial_state_of_the_model() {
         .iter()
         .filter(|v| outs.contains(&v.value_reference))
         .map(|v| match v.access {
-            Access::Output { get } => get(model.outputs()),
+            Access::Output { get, .. } => get(model.outputs()),
             _ => unreachable!(),
         })
         .collect();

@@ -264,7 +264,7 @@ impl CsvSink {
         let outputs: Vec<_> = variables::variables()
             .iter()
             .filter_map(|v| match v.access {
-                Access::Output { get } => Some((v.name, get)),
+                Access::Output { get, .. } => Some((v.name, get)),
                 _ => None,
             })
             .collect();

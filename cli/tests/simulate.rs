@@ -14,7 +14,7 @@ fn output_getters() -> Vec<(&'static str, Getter)> {
     variables::variables()
         .iter()
         .filter_map(|v| match v.access {
-            Access::Output { get } => Some((v.name, get)),
+            Access::Output { get, .. } => Some((v.name, get)),
             _ => None,
         })
         .collect()

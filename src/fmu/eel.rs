@@ -289,7 +289,7 @@ impl Model for EelFmu {
             *out = match v.access {
                 Access::Parameter { get, .. } => get(&self.params),
                 Access::Input { get, .. } => get(&self.inputs),
-                Access::Output { get } => get(self.swimmer.as_ref().expect("built").outputs()),
+                Access::Output { get, .. } => get(self.swimmer.as_ref().expect("built").outputs()),
                 Access::State { index } => self.swimmer.as_ref().expect("built").state()[index],
                 Access::Derivative { index } => {
                     self.swimmer.as_ref().expect("built").derivative()[index]

@@ -13,12 +13,13 @@
 //! are taken at the phase events, so the importer's solver locates them.
 use crate::model::dynamics::state;
 use crate::model::gait::{self, N_FILTERS};
+use crate::model::layout::{Drives, GAIT_INPUTS, Start};
 use crate::model::outputs::Outputs;
 use crate::model::params::GaitInputs;
 use crate::model::swimmer::{Tangent, TangentEvaluation, TangentOf};
 use crate::model::{Params, Swimmer};
 
-use super::variables::{self, Access, Causality, VarType, Variability};
+use super::variables::{self, Access, Causality, VarType};
 
 /// The number of continuous states.
 pub const STATES: usize = state::LEN;
@@ -26,6 +27,8 @@ pub const STATES: usize = state::LEN;
 pub const FIRST_STATE: u32 = 300;
 /// Value reference of the derivative of state i: FIRST_DERIVATIVE + i.
 pub const FIRST_DERIVATIVE: u32 = 400;
+/// Value reference of gait input k (`GaitInputs::to_array` order): FIRST_INPUT + k.
+pub const FIRST_INPUT: u32 = 100;
 
 /// Nominal magnitude of each state, so that a relative tolerance means
 /// something for states that pass through zero: 1 m, 0.1 m/s, 1 rad/s, 10 rad
@@ -38,18 +41,17 @@ pub fn nominal(i: usize) -> f64 {
     }
 }
 
-/// Value reference of the first Real input (`GaitInputs::to_array` order from here).
-const FIRST_INPUT: u32 = 100;
+/// The filters that a gait input declares to drive `what`.
+fn filters_driving(what: Drives) -> impl Iterator<Item = usize> {
+    (0..N_FILTERS).filter(move |&k| GAIT_INPUTS[k].drives == what)
+}
 
 /// The filters of the body's shape: every filter but the frequency (which
 /// enters through the phase) and the current (which moves the water, not the
-/// body). A filter appended to the gait is a shape filter.
+/// body).
 fn shape_filters() -> impl Iterator<Item = usize> {
-    (0..N_FILTERS).filter(|&k| k != gait::FREQUENCY && !CURRENT.contains(&k))
+    filters_driving(Drives::Shape)
 }
-
-/// The current's three filters.
-const CURRENT: std::ops::Range<usize> = gait::CURRENT..gait::CURRENT + 3;
 
 fn states(r: std::ops::Range<usize>) -> impl Iterator<Item = u32> {
     r.map(|j| FIRST_STATE + j as u32)
@@ -112,61 +114,71 @@ pub fn derivative_dependencies(i: usize) -> Vec<u32> {
     }
 }
 
+/// What an output depends on, declared with its row of the table
+/// (`fmu::variables`), from the structure of `outputs_at`
+/// (crates/physics/src/swimmer.rs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Depends {
+    /// Changes only at events (the cycle count and metrics): no continuous
+    /// known (FMI 2.0.4 section 2.2.8: an empty list).
+    Events,
+    /// One state alone (a component of the nose's position or velocity, an energy).
+    State(usize),
+    /// The head's attitude: the quaternion.
+    Attitude,
+    /// The attitude's rate: the quaternion and w0.
+    AttitudeRate,
+    /// The horizontal velocity in the horizontal nose direction: the
+    /// quaternion and V0's horizontal components.
+    HorizontalVelocity,
+    /// |V0 - U_c|: V0 and the current's filters.
+    SpeedThroughWater,
+    /// The position of a point of the body, along the state given (a
+    /// component of the nose's position): the head's pose and the shape.
+    BodyPoint(usize),
+    /// The body's velocities over ground: the head's, and the shape's value
+    /// and rate (through the filters' rates and the phase's rate, the filtered
+    /// frequency).
+    KineticEnergy,
+    /// The powers and the internal moments take the accelerations ([`loads`]).
+    Loads,
+}
+
 /// What the output with value reference `vr` depends on (states 300.., inputs
-/// 100..), from the structure of `outputs_at` (crates/physics/src/swimmer.rs):
-/// None for a value reference that is not an output. The cycle count and
-/// metrics change only at events, so depend on no continuous known (FMI 2.0.4
-/// section 2.2.8: an empty list). Every other output is a function of the
-/// state and inputs at the same instant; none depends on the time.
+/// 100..), as its row declares ([`Depends`]): None for a value reference that
+/// is not an output. Every output but those of [`Depends::Events`] is a
+/// function of the state and inputs at the same instant; none depends on the
+/// time.
 pub fn output_dependencies(vr: u32) -> Option<Vec<u32>> {
-    let v = variables::variables()
-        .iter()
-        .find(|v| v.value_reference == vr && v.causality == Causality::Output)?;
-    let component = |base: usize| {
-        let k = match v.name.as_bytes().last() {
-            Some(b'x') => 0,
-            Some(b'y') => 1,
-            _ => 2,
-        };
-        state_of(base + k)
-    };
+    let depends = variables::variables().iter().find_map(|v| match v.access {
+        Access::Output { depends, .. } if v.value_reference == vr => Some(depends),
+        _ => None,
+    })?;
     let orientation = || states(state::ORIENTATION..state::VELOCITY);
-    let family = v.name.split('[').next().unwrap_or(v.name);
-    let deps: Vec<u32> = match family {
-        _ if v.variability == Variability::Discrete => Vec::new(),
-        "head.x" | "head.y" | "head.z" => vec![component(state::POSITION)],
-        "head.vx" | "head.vy" | "head.vz" => vec![component(state::VELOCITY)],
-        "energy.fluid" => vec![state_of(state::ENERGY_FLUID)],
-        "energy.actuation" => vec![state_of(state::ENERGY_ACTUATION)],
-        "head.heading" | "head.pitch" | "head.roll" => orientation().collect(),
-        "head.yaw_rate" | "head.pitch_rate" | "head.roll_rate" => orientation()
+    let deps: Vec<u32> = match depends {
+        Depends::Events => Vec::new(),
+        Depends::State(i) => vec![state_of(i)],
+        Depends::Attitude => orientation().collect(),
+        Depends::AttitudeRate => orientation()
             .chain(states(state::ANGULAR_VELOCITY..state::PHASE))
             .collect(),
-        // The horizontal velocity in the horizontal nose direction.
-        "head.forward_speed" | "head.lateral_speed" => orientation()
+        Depends::HorizontalVelocity => orientation()
             .chain(states(state::VELOCITY..state::VELOCITY + 2))
             .collect(),
-        "head.speed_through_water" => states(state::VELOCITY..state::ANGULAR_VELOCITY)
-            .chain(CURRENT.map(|k| state_of(state::FILTER + k)))
+        Depends::SpeedThroughWater => states(state::VELOCITY..state::ANGULAR_VELOCITY)
+            .chain(filters_driving(Drives::Water).map(|k| state_of(state::FILTER + k)))
             .collect(),
-        // The position of a point of the body: the head's pose and the shape.
-        "tail.x" | "tail.y" | "tail.z" | "com.x" | "com.y" | "com.z" => {
-            std::iter::once(component(state::POSITION))
-                .chain(orientation())
-                .chain(shape_value())
-                .collect()
-        }
-        // The body's velocities over ground: the head's, and the shape's value
-        // and rate (through the filters' rates and the phase's rate, the
-        // filtered frequency).
-        "energy.kinetic" => orientation()
+        Depends::BodyPoint(position) => std::iter::once(state_of(position))
+            .chain(orientation())
+            .chain(shape_value())
+            .collect(),
+        Depends::KineticEnergy => orientation()
             .chain(states(state::VELOCITY..state::PHASE))
             .chain(shape_value())
             .chain(shape_filters().map(|k| state_of(state::FILTER_RATE + k)))
             .chain([state_of(state::FILTER + gait::FREQUENCY)])
             .collect(),
-        // The powers and the internal moments take the accelerations.
-        _ => loads(),
+        Depends::Loads => loads(),
     };
     Some(deps)
 }
@@ -220,13 +232,9 @@ fn initial_state_dependencies(i: usize) -> Vec<u32> {
         }
         _ if (state::FILTER..state::FILTER_RATE).contains(&i) => {
             let k = i - state::FILTER;
-            let mut unit = [0.0; N_FILTERS];
-            unit[k] = 1.0;
-            let starts_at_input = gait::initial_filter_values(&unit)[k] != 0.0;
-            if starts_at_input {
-                vec![input_of(k)]
-            } else {
-                Vec::new()
+            match GAIT_INPUTS[k].start {
+                Start::Input => vec![input_of(k)],
+                Start::Zero => Vec::new(),
             }
         }
         _ => Vec::new(),
@@ -329,7 +337,7 @@ fn unknown(vr: u32) -> Result<Unknown, String> {
     }
     match variables::find(VarType::Real, vr) {
         Some(v) => match v.access {
-            Access::Output { get } => Ok(Unknown::Output(get)),
+            Access::Output { get, .. } => Ok(Unknown::Output(get)),
             _ => Err(format!(
                 "{} (value reference {vr}) is not an unknown of a directional derivative (a derivative, a continuous state or a Real output)",
                 v.name
@@ -418,7 +426,7 @@ mod tests {
             values.push((FIRST_DERIVATIVE + i as u32, swimmer.derivative()[i]));
         }
         for v in variables::variables() {
-            if let Access::Output { get } = v.access {
+            if let Access::Output { get, .. } = v.access {
                 values.push((v.value_reference, get(swimmer.outputs())));
             }
         }

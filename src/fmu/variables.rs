@@ -1,13 +1,23 @@
 //! The variable table of fmu-interface.md. Value references are unique across
 //! all types. Accessors read and write the model's plain structs, so the table
-//! is the only place that connects an FMI name to a model field.
+//! is the only place that connects an FMI name to a model field. The parameters
+//! and outputs are rows here; the inputs, the continuous states and their
+//! derivatives are generated from the model's declaration of its layout
+//! (`crate::model::layout`), with value references from their order there.
 use sha2::{Digest, Sha256};
 use std::sync::OnceLock;
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::dynamics::state;
+use crate::model::layout::{self, GAIT_INPUTS, GaitInput, StateElement};
 use crate::model::outputs::Outputs;
 use crate::model::params::{GaitInputs, GaitLaw, Params};
+
+use super::exchange::Depends;
+// The rows below read "On::Loads": the output depends on the loads.
+use super::exchange::Depends as On;
+use super::exchange::{FIRST_DERIVATIVE, FIRST_INPUT, FIRST_STATE};
 
 pub const MODEL_IDENTIFIER: &str = "EelSwimmer";
 pub const MODEL_NAME: &str = "EelSwimmer";
@@ -66,6 +76,8 @@ pub enum Access {
     },
     Output {
         get: fn(&Outputs) -> f64,
+        /// What it depends on, from the structure of the model (`fmu::exchange`).
+        depends: Depends,
     },
     /// A String parameter.
     Text {
@@ -73,13 +85,9 @@ pub enum Access {
         set: fn(&mut Texts, String),
     },
     /// Model exchange: continuous state `index` of the state vector.
-    State {
-        index: usize,
-    },
+    State { index: usize },
     /// Model exchange: the time derivative of continuous state `index`.
-    Derivative {
-        index: usize,
-    },
+    Derivative { index: usize },
 }
 
 /// One row of the table.
@@ -269,29 +277,8 @@ macro_rules! param {
     };
 }
 
-macro_rules! input {
-    ($name:literal, $vr:literal, $unit:literal, $min:expr, $max:expr, $desc:literal, $g:ident => $field:expr) => {
-        Variable {
-            name: $name,
-            value_reference: $vr,
-            var_type: VarType::Real,
-            causality: Causality::Input,
-            variability: Variability::Continuous,
-            start: None,
-            unit: Some($unit),
-            min: Some($min),
-            max: Some($max),
-            description: $desc,
-            access: Access::Input {
-                get: |$g: &GaitInputs| $field,
-                set: |$g: &mut GaitInputs, v: f64| $field = v,
-            },
-        }
-    };
-}
-
 macro_rules! output {
-    ($name:literal, $vr:literal, $ty:ident, $var:ident, $unit:expr, $desc:literal, $o:ident => $field:expr) => {
+    ($name:literal, $vr:literal, $ty:ident, $var:ident, $unit:expr, $desc:literal, $depends:expr, $o:ident => $field:expr) => {
         Variable {
             name: $name,
             value_reference: $vr,
@@ -305,43 +292,8 @@ macro_rules! output {
             description: $desc,
             access: Access::Output {
                 get: |$o: &Outputs| $field as f64,
+                depends: $depends,
             },
-        }
-    };
-}
-
-macro_rules! state {
-    ($name:literal, $vr:literal, $index:literal, $unit:expr, $desc:literal) => {
-        Variable {
-            name: $name,
-            value_reference: $vr,
-            var_type: VarType::Real,
-            causality: Causality::Local,
-            variability: Variability::Continuous,
-            start: None,
-            unit: $unit,
-            min: None,
-            max: None,
-            description: $desc,
-            access: Access::State { index: $index },
-        }
-    };
-}
-
-macro_rules! derivative {
-    ($name:literal, $vr:literal, $index:literal, $desc:literal) => {
-        Variable {
-            name: $name,
-            value_reference: $vr,
-            var_type: VarType::Real,
-            causality: Causality::Local,
-            variability: Variability::Continuous,
-            start: None,
-            unit: None,
-            min: None,
-            max: None,
-            description: $desc,
-            access: Access::Derivative { index: $index },
         }
     };
 }
@@ -367,8 +319,8 @@ fn set_tail_force(p: &mut Params, v: f64) {
     p.hydro.tail_force = v != 0.0;
 }
 
-/// The table itself: parameters, inputs, outputs.
-static TABLE: &[Variable] = &[
+/// The parameters' rows, in table order.
+static PARAMETERS: &[Variable] = &[
     param!("body.length", 1, Real, Fixed, Some("m"), POS, LEN_MAX, "L: body length", p => p.body.length),
     param!("body.head_length", 2, Real, Fixed, Some("m"), POS, LEN_MAX, "l_h: length of the half-ellipsoid head (< L)", p => p.body.head_length),
     param!("body.head_half_width", 3, Real, Fixed, Some("m"), POS, LEN_MAX, "a_h: in-plane half-width at the end of the head", p => p.body.head_half_width),
@@ -447,961 +399,150 @@ static TABLE: &[Variable] = &[
         },
     },
     param!("hydro.cf_scale", 40, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Multiplier of the friction law C_f (both regimes), fitted by eel calibrate", p => p.hydro.cf_scale),
-    input!("gait.amplitude", 100, "m", -0.5, 0.5, "A: lateral-deflection amplitude (laws 1 and 3)", g => g.amplitude),
-    input!("gait.curvature_amplitude", 101, "1/m", -50.0, 50.0, "K0: curvature amplitude (law 2)", g => g.curvature_amplitude),
-    input!("gait.alpha", 102, "1", -10.0, 10.0, "alpha: exponential envelope growth towards the tail (laws 1 and 2)", g => g.alpha),
-    input!("gait.wavelength", 103, "m", 0.01, 100.0, "lambda: wavelength (laws 1 to 3)", g => g.wavelength),
-    input!("gait.frequency", 104, "Hz", -10.0, 10.0, "f = 1/T (laws 1 to 3; under law 4 it only paces the phase and so the cycle outputs); negative: the wave travels head-wards; 0: the shape freezes", g => g.frequency),
-    input!("gait.turn_curvature", 105, "1/m", -20.0, 20.0, "K_turn: uniform curvature added to the yaw plane (all laws)", g => g.turn_curvature),
-    input!("gait.pitch_amplitude", 106, "m", -0.5, 0.5, "B: vertical deflection amplitude (laws 1 and 3, pitch plane)", g => g.pitch_amplitude),
-    input!("gait.pitch_curvature_amplitude", 107, "1/m", -50.0, 50.0, "K0_p: pitch-plane curvature amplitude (law 2)", g => g.pitch_curvature_amplitude),
-    input!("gait.pitch_phase", 108, "rad", -1e3, 1e3, "phi_p: phase lag of the pitch wave behind the yaw wave (laws 1 to 3)", g => g.pitch_phase),
-    input!("gait.dive_curvature", 109, "1/m", -20.0, 20.0, "K_dive: uniform pitch-plane curvature, all laws (under law 4 the pitch plane's only curvature); positive dives", g => g.dive_curvature),
-    input!("water.current_x", 110, "m/s", -10.0, 10.0, "U_c x: the water's velocity, world frame", g => g.current_x),
-    input!("water.current_y", 111, "m/s", -10.0, 10.0, "U_c y: the water's velocity, world frame", g => g.current_y),
-    input!("water.current_z", 112, "m/s", -10.0, 10.0, "U_c z: the water's velocity, world frame (e3 up)", g => g.current_z),
-    input!("gait.envelope_c0", 113, "1", -100.0, 100.0, "e0 of law 3's envelope E(s) = (e0 + e1 s + e2 s^2) / (e0 + e1 + e2), s = X/L; e0 + e1 + e2 must be > 0 and >= 1e-3 (|e0| + |e1| + |e2|)", g => g.envelope_c0),
-    input!("gait.envelope_c1", 114, "1", -100.0, 100.0, "e1 of law 3's envelope (see gait.envelope_c0)", g => g.envelope_c1),
-    input!("gait.envelope_c2", 115, "1", -100.0, 100.0, "e2 of law 3's envelope (see gait.envelope_c0)", g => g.envelope_c2),
-    input!("gait.curvature[1]", 116, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 1 (nose), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[0]),
-    input!("gait.curvature[2]", 117, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 2 (X = 1 L / 7), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[1]),
-    input!("gait.curvature[3]", 118, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 3 (X = 2 L / 7), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[2]),
-    input!("gait.curvature[4]", 119, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 4 (X = 3 L / 7), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[3]),
-    input!("gait.curvature[5]", 120, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 5 (X = 4 L / 7), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[4]),
-    input!("gait.curvature[6]", 121, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 6 (X = 5 L / 7), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[5]),
-    input!("gait.curvature[7]", 122, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 7 (X = 6 L / 7), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[6]),
-    input!("gait.curvature[8]", 123, "1/m", -50.0, 50.0, "Law 4: yaw-plane curvature at control point 8 (tail tip), interpolated along the body by a not-a-knot cubic spline", g => g.curvature[7]),
-    output!("head.x", 200, Real, Continuous, Some("m"), "Nose position x", o => o.head_x),
-    output!("head.y", 201, Real, Continuous, Some("m"), "Nose position y", o => o.head_y),
-    output!("head.heading", 202, Real, Continuous, Some("rad"), "Yaw of the nose direction, unwrapped", o => o.heading),
-    output!("head.vx", 203, Real, Continuous, Some("m/s"), "Nose velocity x over ground, world frame", o => o.head_vx),
-    output!("head.vy", 204, Real, Continuous, Some("m/s"), "Nose velocity y over ground, world frame", o => o.head_vy),
-    output!("head.forward_speed", 205, Real, Continuous, Some("m/s"), "Horizontal nose velocity over ground along the horizontal nose direction", o => o.forward_speed),
-    output!("head.lateral_speed", 206, Real, Continuous, Some("m/s"), "Horizontal nose velocity over ground across the horizontal nose direction, positive to the nose's left", o => o.lateral_speed),
-    output!("head.yaw_rate", 207, Real, Continuous, Some("rad/s"), "Time derivative of head.heading", o => o.yaw_rate),
-    output!("tail.x", 208, Real, Continuous, Some("m"), "Tail tip position x", o => o.tail_x),
-    output!("tail.y", 209, Real, Continuous, Some("m"), "Tail tip position y", o => o.tail_y),
-    output!("com.x", 210, Real, Continuous, Some("m"), "Centre of mass x", o => o.com_x),
-    output!("com.y", 211, Real, Continuous, Some("m"), "Centre of mass y", o => o.com_y),
-    output!("power.fluid", 212, Real, Continuous, Some("W"), "P_f: power transferred to the fluid", o => o.power_fluid),
-    output!("power.actuation", 213, Real, Continuous, Some("W"), "P_act: power delivered by the actuators", o => o.power_actuation),
-    output!("energy.fluid", 214, Real, Continuous, Some("J"), "Time integral of P_f since initialisation", o => o.energy_fluid),
-    output!("energy.actuation", 215, Real, Continuous, Some("J"), "Time integral of P_act since initialisation", o => o.energy_actuation),
-    output!("cycle.count", 216, Integer, Discrete, None, "Completed gait cycles", o => o.cycle_count),
-    output!("cycle.mean_speed", 217, Real, Discrete, Some("m/s"), "Mean speed through the water over the last completed cycle (0 before)", o => o.cycle_mean_speed),
-    output!("cycle.mean_power", 218, Real, Discrete, Some("W"), "Mean fluid power over the last completed cycle (0 before)", o => o.cycle_mean_power),
-    output!("cycle.efficiency", 219, Real, Discrete, Some("1"), "eta_f over the last completed cycle (0 before)", o => o.cycle_efficiency),
-    output!("cycle.strouhal", 220, Real, Discrete, Some("1"), "Strouhal number over the last completed cycle (0 before)", o => o.cycle_strouhal),
-    output!("torque.bending[1]", 221, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.1 L", o => o.bending[0]),
-    output!("torque.bending[2]", 222, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.2 L", o => o.bending[1]),
-    output!("torque.bending[3]", 223, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.3 L", o => o.bending[2]),
-    output!("torque.bending[4]", 224, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.4 L", o => o.bending[3]),
-    output!("torque.bending[5]", 225, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.5 L", o => o.bending[4]),
-    output!("torque.bending[6]", 226, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.6 L", o => o.bending[5]),
-    output!("torque.bending[7]", 227, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.7 L", o => o.bending[6]),
-    output!("torque.bending[8]", 228, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.8 L", o => o.bending[7]),
-    output!("torque.bending[9]", 229, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.9 L", o => o.bending[8]),
-    output!("head.z", 230, Real, Continuous, Some("m"), "Nose height z (e3 up)", o => o.head_z),
-    output!("head.vz", 231, Real, Continuous, Some("m/s"), "Nose velocity z over ground, world frame", o => o.head_vz),
-    output!("head.pitch", 232, Real, Continuous, Some("rad"), "Pitch of the nose direction, asin(n.e3), nose up positive", o => o.pitch),
-    output!("head.roll", 233, Real, Continuous, Some("rad"), "Roll about the nose direction, right side down positive, unwrapped", o => o.roll),
-    output!("head.pitch_rate", 234, Real, Continuous, Some("rad/s"), "Time derivative of head.pitch", o => o.pitch_rate),
-    output!("head.roll_rate", 235, Real, Continuous, Some("rad/s"), "Time derivative of head.roll", o => o.roll_rate),
-    output!("tail.z", 236, Real, Continuous, Some("m"), "Tail tip position z", o => o.tail_z),
-    output!("com.z", 237, Real, Continuous, Some("m"), "Centre of mass z", o => o.com_z),
-    output!("energy.kinetic", 238, Real, Continuous, Some("J"), "KE: kinetic energy of the body, over ground", o => o.kinetic_energy),
-    output!("head.speed_through_water", 239, Real, Continuous, Some("m/s"), "|V0 - U_c|: the nose's speed through the water", o => o.speed_through_water),
-    output!("cycle.mean_ground_speed", 240, Real, Discrete, Some("m/s"), "Mean speed over ground over the last completed cycle (0 before)", o => o.cycle_mean_ground_speed),
-    output!("torque.pitch_bending[1]", 241, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.1 L", o => o.pitch_bending[0]),
-    output!("torque.pitch_bending[2]", 242, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.2 L", o => o.pitch_bending[1]),
-    output!("torque.pitch_bending[3]", 243, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.3 L", o => o.pitch_bending[2]),
-    output!("torque.pitch_bending[4]", 244, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.4 L", o => o.pitch_bending[3]),
-    output!("torque.pitch_bending[5]", 245, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.5 L", o => o.pitch_bending[4]),
-    output!("torque.pitch_bending[6]", 246, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.6 L", o => o.pitch_bending[5]),
-    output!("torque.pitch_bending[7]", 247, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.7 L", o => o.pitch_bending[6]),
-    output!("torque.pitch_bending[8]", 248, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.8 L", o => o.pitch_bending[7]),
-    output!("torque.pitch_bending[9]", 249, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.9 L", o => o.pitch_bending[8]),
-    output!("torque.torsion[1]", 250, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.1 L", o => o.torsion[0]),
-    output!("torque.torsion[2]", 251, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.2 L", o => o.torsion[1]),
-    output!("torque.torsion[3]", 252, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.3 L", o => o.torsion[2]),
-    output!("torque.torsion[4]", 253, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.4 L", o => o.torsion[3]),
-    output!("torque.torsion[5]", 254, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.5 L", o => o.torsion[4]),
-    output!("torque.torsion[6]", 255, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.6 L", o => o.torsion[5]),
-    output!("torque.torsion[7]", 256, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.7 L", o => o.torsion[6]),
-    output!("torque.torsion[8]", 257, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.8 L", o => o.torsion[7]),
-    output!("torque.torsion[9]", 258, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.9 L", o => o.torsion[8]),
-    // Model exchange: the continuous states (300 + index in `dynamics::state`)
-    // and their derivatives (400 + index); see `fmu::exchange`.
-    state!(
-        "state.head.r[1]",
-        300,
-        0,
-        Some("m"),
-        "r0: nose position, world frame, component 1"
-    ),
-    state!(
-        "state.head.r[2]",
-        301,
-        1,
-        Some("m"),
-        "r0: nose position, world frame, component 2"
-    ),
-    state!(
-        "state.head.r[3]",
-        302,
-        2,
-        Some("m"),
-        "r0: nose position, world frame, component 3"
-    ),
-    state!(
-        "state.head.q[1]",
-        303,
-        3,
-        Some("1"),
-        "Head orientation quaternion, component w (not necessarily of unit norm)"
-    ),
-    state!(
-        "state.head.q[2]",
-        304,
-        4,
-        Some("1"),
-        "Head orientation quaternion, component x (not necessarily of unit norm)"
-    ),
-    state!(
-        "state.head.q[3]",
-        305,
-        5,
-        Some("1"),
-        "Head orientation quaternion, component y (not necessarily of unit norm)"
-    ),
-    state!(
-        "state.head.q[4]",
-        306,
-        6,
-        Some("1"),
-        "Head orientation quaternion, component z (not necessarily of unit norm)"
-    ),
-    state!(
-        "state.head.v[1]",
-        307,
-        7,
-        Some("m/s"),
-        "V0: nose velocity over ground, world frame, component 1"
-    ),
-    state!(
-        "state.head.v[2]",
-        308,
-        8,
-        Some("m/s"),
-        "V0: nose velocity over ground, world frame, component 2"
-    ),
-    state!(
-        "state.head.v[3]",
-        309,
-        9,
-        Some("m/s"),
-        "V0: nose velocity over ground, world frame, component 3"
-    ),
-    state!(
-        "state.head.w[1]",
-        310,
-        10,
-        Some("rad/s"),
-        "w0: head angular velocity, world frame, component 1"
-    ),
-    state!(
-        "state.head.w[2]",
-        311,
-        11,
-        Some("rad/s"),
-        "w0: head angular velocity, world frame, component 2"
-    ),
-    state!(
-        "state.head.w[3]",
-        312,
-        12,
-        Some("rad/s"),
-        "w0: head angular velocity, world frame, component 3"
-    ),
-    state!("state.phase", 313, 13, Some("rad"), "phi: wave phase"),
-    state!(
-        "state.filter.amplitude",
-        314,
-        14,
-        Some("m"),
-        "Filtered gait input amplitude"
-    ),
-    state!(
-        "state.filter.curvature_amplitude",
-        315,
-        15,
-        Some("1/m"),
-        "Filtered gait input curvature_amplitude"
-    ),
-    state!(
-        "state.filter.alpha",
-        316,
-        16,
-        Some("1"),
-        "Filtered gait input alpha"
-    ),
-    state!(
-        "state.filter.wavelength",
-        317,
-        17,
-        Some("m"),
-        "Filtered gait input wavelength"
-    ),
-    state!(
-        "state.filter.frequency",
-        318,
-        18,
-        Some("Hz"),
-        "Filtered gait input frequency"
-    ),
-    state!(
-        "state.filter.turn_curvature",
-        319,
-        19,
-        Some("1/m"),
-        "Filtered gait input turn_curvature"
-    ),
-    state!(
-        "state.filter.pitch_amplitude",
-        320,
-        20,
-        Some("m"),
-        "Filtered gait input pitch_amplitude"
-    ),
-    state!(
-        "state.filter.pitch_curvature_amplitude",
-        321,
-        21,
-        Some("1/m"),
-        "Filtered gait input pitch_curvature_amplitude"
-    ),
-    state!(
-        "state.filter.pitch_phase",
-        322,
-        22,
-        Some("rad"),
-        "Filtered gait input pitch_phase"
-    ),
-    state!(
-        "state.filter.dive_curvature",
-        323,
-        23,
-        Some("1/m"),
-        "Filtered gait input dive_curvature"
-    ),
-    state!(
-        "state.filter.current_x",
-        324,
-        24,
-        Some("m/s"),
-        "Filtered gait input current_x"
-    ),
-    state!(
-        "state.filter.current_y",
-        325,
-        25,
-        Some("m/s"),
-        "Filtered gait input current_y"
-    ),
-    state!(
-        "state.filter.current_z",
-        326,
-        26,
-        Some("m/s"),
-        "Filtered gait input current_z"
-    ),
-    state!(
-        "state.filter.envelope_c0",
-        327,
-        27,
-        Some("1"),
-        "Filtered gait input envelope_c0"
-    ),
-    state!(
-        "state.filter.envelope_c1",
-        328,
-        28,
-        Some("1"),
-        "Filtered gait input envelope_c1"
-    ),
-    state!(
-        "state.filter.envelope_c2",
-        329,
-        29,
-        Some("1"),
-        "Filtered gait input envelope_c2"
-    ),
-    state!(
-        "state.filter.curvature[1]",
-        330,
-        30,
-        Some("1/m"),
-        "Filtered gait input curvature[1]"
-    ),
-    state!(
-        "state.filter.curvature[2]",
-        331,
-        31,
-        Some("1/m"),
-        "Filtered gait input curvature[2]"
-    ),
-    state!(
-        "state.filter.curvature[3]",
-        332,
-        32,
-        Some("1/m"),
-        "Filtered gait input curvature[3]"
-    ),
-    state!(
-        "state.filter.curvature[4]",
-        333,
-        33,
-        Some("1/m"),
-        "Filtered gait input curvature[4]"
-    ),
-    state!(
-        "state.filter.curvature[5]",
-        334,
-        34,
-        Some("1/m"),
-        "Filtered gait input curvature[5]"
-    ),
-    state!(
-        "state.filter.curvature[6]",
-        335,
-        35,
-        Some("1/m"),
-        "Filtered gait input curvature[6]"
-    ),
-    state!(
-        "state.filter.curvature[7]",
-        336,
-        36,
-        Some("1/m"),
-        "Filtered gait input curvature[7]"
-    ),
-    state!(
-        "state.filter.curvature[8]",
-        337,
-        37,
-        Some("1/m"),
-        "Filtered gait input curvature[8]"
-    ),
-    state!(
-        "state.filter_rate.amplitude",
-        338,
-        38,
-        None,
-        "Rate of the filtered gait input amplitude"
-    ),
-    state!(
-        "state.filter_rate.curvature_amplitude",
-        339,
-        39,
-        None,
-        "Rate of the filtered gait input curvature_amplitude"
-    ),
-    state!(
-        "state.filter_rate.alpha",
-        340,
-        40,
-        None,
-        "Rate of the filtered gait input alpha"
-    ),
-    state!(
-        "state.filter_rate.wavelength",
-        341,
-        41,
-        None,
-        "Rate of the filtered gait input wavelength"
-    ),
-    state!(
-        "state.filter_rate.frequency",
-        342,
-        42,
-        None,
-        "Rate of the filtered gait input frequency"
-    ),
-    state!(
-        "state.filter_rate.turn_curvature",
-        343,
-        43,
-        None,
-        "Rate of the filtered gait input turn_curvature"
-    ),
-    state!(
-        "state.filter_rate.pitch_amplitude",
-        344,
-        44,
-        None,
-        "Rate of the filtered gait input pitch_amplitude"
-    ),
-    state!(
-        "state.filter_rate.pitch_curvature_amplitude",
-        345,
-        45,
-        None,
-        "Rate of the filtered gait input pitch_curvature_amplitude"
-    ),
-    state!(
-        "state.filter_rate.pitch_phase",
-        346,
-        46,
-        None,
-        "Rate of the filtered gait input pitch_phase"
-    ),
-    state!(
-        "state.filter_rate.dive_curvature",
-        347,
-        47,
-        None,
-        "Rate of the filtered gait input dive_curvature"
-    ),
-    state!(
-        "state.filter_rate.current_x",
-        348,
-        48,
-        None,
-        "Rate of the filtered gait input current_x"
-    ),
-    state!(
-        "state.filter_rate.current_y",
-        349,
-        49,
-        None,
-        "Rate of the filtered gait input current_y"
-    ),
-    state!(
-        "state.filter_rate.current_z",
-        350,
-        50,
-        None,
-        "Rate of the filtered gait input current_z"
-    ),
-    state!(
-        "state.filter_rate.envelope_c0",
-        351,
-        51,
-        None,
-        "Rate of the filtered gait input envelope_c0"
-    ),
-    state!(
-        "state.filter_rate.envelope_c1",
-        352,
-        52,
-        None,
-        "Rate of the filtered gait input envelope_c1"
-    ),
-    state!(
-        "state.filter_rate.envelope_c2",
-        353,
-        53,
-        None,
-        "Rate of the filtered gait input envelope_c2"
-    ),
-    state!(
-        "state.filter_rate.curvature[1]",
-        354,
-        54,
-        None,
-        "Rate of the filtered gait input curvature[1]"
-    ),
-    state!(
-        "state.filter_rate.curvature[2]",
-        355,
-        55,
-        None,
-        "Rate of the filtered gait input curvature[2]"
-    ),
-    state!(
-        "state.filter_rate.curvature[3]",
-        356,
-        56,
-        None,
-        "Rate of the filtered gait input curvature[3]"
-    ),
-    state!(
-        "state.filter_rate.curvature[4]",
-        357,
-        57,
-        None,
-        "Rate of the filtered gait input curvature[4]"
-    ),
-    state!(
-        "state.filter_rate.curvature[5]",
-        358,
-        58,
-        None,
-        "Rate of the filtered gait input curvature[5]"
-    ),
-    state!(
-        "state.filter_rate.curvature[6]",
-        359,
-        59,
-        None,
-        "Rate of the filtered gait input curvature[6]"
-    ),
-    state!(
-        "state.filter_rate.curvature[7]",
-        360,
-        60,
-        None,
-        "Rate of the filtered gait input curvature[7]"
-    ),
-    state!(
-        "state.filter_rate.curvature[8]",
-        361,
-        61,
-        None,
-        "Rate of the filtered gait input curvature[8]"
-    ),
-    state!(
-        "state.energy.fluid",
-        362,
-        62,
-        Some("J"),
-        "E_f: time integral of P_f"
-    ),
-    state!(
-        "state.energy.actuation",
-        363,
-        63,
-        Some("J"),
-        "E_act: time integral of P_act"
-    ),
-    state!(
-        "state.water[1]",
-        364,
-        64,
-        Some("m"),
-        "Time integral of the current: water displacement, component 1"
-    ),
-    state!(
-        "state.water[2]",
-        365,
-        65,
-        Some("m"),
-        "Time integral of the current: water displacement, component 2"
-    ),
-    state!(
-        "state.water[3]",
-        366,
-        66,
-        Some("m"),
-        "Time integral of the current: water displacement, component 3"
-    ),
-    derivative!(
-        "der(state.head.r[1])",
-        400,
-        0,
-        "Time derivative of state.head.r[1]"
-    ),
-    derivative!(
-        "der(state.head.r[2])",
-        401,
-        1,
-        "Time derivative of state.head.r[2]"
-    ),
-    derivative!(
-        "der(state.head.r[3])",
-        402,
-        2,
-        "Time derivative of state.head.r[3]"
-    ),
-    derivative!(
-        "der(state.head.q[1])",
-        403,
-        3,
-        "Time derivative of state.head.q[1]"
-    ),
-    derivative!(
-        "der(state.head.q[2])",
-        404,
-        4,
-        "Time derivative of state.head.q[2]"
-    ),
-    derivative!(
-        "der(state.head.q[3])",
-        405,
-        5,
-        "Time derivative of state.head.q[3]"
-    ),
-    derivative!(
-        "der(state.head.q[4])",
-        406,
-        6,
-        "Time derivative of state.head.q[4]"
-    ),
-    derivative!(
-        "der(state.head.v[1])",
-        407,
-        7,
-        "Time derivative of state.head.v[1]"
-    ),
-    derivative!(
-        "der(state.head.v[2])",
-        408,
-        8,
-        "Time derivative of state.head.v[2]"
-    ),
-    derivative!(
-        "der(state.head.v[3])",
-        409,
-        9,
-        "Time derivative of state.head.v[3]"
-    ),
-    derivative!(
-        "der(state.head.w[1])",
-        410,
-        10,
-        "Time derivative of state.head.w[1]"
-    ),
-    derivative!(
-        "der(state.head.w[2])",
-        411,
-        11,
-        "Time derivative of state.head.w[2]"
-    ),
-    derivative!(
-        "der(state.head.w[3])",
-        412,
-        12,
-        "Time derivative of state.head.w[3]"
-    ),
-    derivative!(
-        "der(state.phase)",
-        413,
-        13,
-        "Time derivative of state.phase"
-    ),
-    derivative!(
-        "der(state.filter.amplitude)",
-        414,
-        14,
-        "Time derivative of state.filter.amplitude"
-    ),
-    derivative!(
-        "der(state.filter.curvature_amplitude)",
-        415,
-        15,
-        "Time derivative of state.filter.curvature_amplitude"
-    ),
-    derivative!(
-        "der(state.filter.alpha)",
-        416,
-        16,
-        "Time derivative of state.filter.alpha"
-    ),
-    derivative!(
-        "der(state.filter.wavelength)",
-        417,
-        17,
-        "Time derivative of state.filter.wavelength"
-    ),
-    derivative!(
-        "der(state.filter.frequency)",
-        418,
-        18,
-        "Time derivative of state.filter.frequency"
-    ),
-    derivative!(
-        "der(state.filter.turn_curvature)",
-        419,
-        19,
-        "Time derivative of state.filter.turn_curvature"
-    ),
-    derivative!(
-        "der(state.filter.pitch_amplitude)",
-        420,
-        20,
-        "Time derivative of state.filter.pitch_amplitude"
-    ),
-    derivative!(
-        "der(state.filter.pitch_curvature_amplitude)",
-        421,
-        21,
-        "Time derivative of state.filter.pitch_curvature_amplitude"
-    ),
-    derivative!(
-        "der(state.filter.pitch_phase)",
-        422,
-        22,
-        "Time derivative of state.filter.pitch_phase"
-    ),
-    derivative!(
-        "der(state.filter.dive_curvature)",
-        423,
-        23,
-        "Time derivative of state.filter.dive_curvature"
-    ),
-    derivative!(
-        "der(state.filter.current_x)",
-        424,
-        24,
-        "Time derivative of state.filter.current_x"
-    ),
-    derivative!(
-        "der(state.filter.current_y)",
-        425,
-        25,
-        "Time derivative of state.filter.current_y"
-    ),
-    derivative!(
-        "der(state.filter.current_z)",
-        426,
-        26,
-        "Time derivative of state.filter.current_z"
-    ),
-    derivative!(
-        "der(state.filter.envelope_c0)",
-        427,
-        27,
-        "Time derivative of state.filter.envelope_c0"
-    ),
-    derivative!(
-        "der(state.filter.envelope_c1)",
-        428,
-        28,
-        "Time derivative of state.filter.envelope_c1"
-    ),
-    derivative!(
-        "der(state.filter.envelope_c2)",
-        429,
-        29,
-        "Time derivative of state.filter.envelope_c2"
-    ),
-    derivative!(
-        "der(state.filter.curvature[1])",
-        430,
-        30,
-        "Time derivative of state.filter.curvature[1]"
-    ),
-    derivative!(
-        "der(state.filter.curvature[2])",
-        431,
-        31,
-        "Time derivative of state.filter.curvature[2]"
-    ),
-    derivative!(
-        "der(state.filter.curvature[3])",
-        432,
-        32,
-        "Time derivative of state.filter.curvature[3]"
-    ),
-    derivative!(
-        "der(state.filter.curvature[4])",
-        433,
-        33,
-        "Time derivative of state.filter.curvature[4]"
-    ),
-    derivative!(
-        "der(state.filter.curvature[5])",
-        434,
-        34,
-        "Time derivative of state.filter.curvature[5]"
-    ),
-    derivative!(
-        "der(state.filter.curvature[6])",
-        435,
-        35,
-        "Time derivative of state.filter.curvature[6]"
-    ),
-    derivative!(
-        "der(state.filter.curvature[7])",
-        436,
-        36,
-        "Time derivative of state.filter.curvature[7]"
-    ),
-    derivative!(
-        "der(state.filter.curvature[8])",
-        437,
-        37,
-        "Time derivative of state.filter.curvature[8]"
-    ),
-    derivative!(
-        "der(state.filter_rate.amplitude)",
-        438,
-        38,
-        "Time derivative of state.filter_rate.amplitude"
-    ),
-    derivative!(
-        "der(state.filter_rate.curvature_amplitude)",
-        439,
-        39,
-        "Time derivative of state.filter_rate.curvature_amplitude"
-    ),
-    derivative!(
-        "der(state.filter_rate.alpha)",
-        440,
-        40,
-        "Time derivative of state.filter_rate.alpha"
-    ),
-    derivative!(
-        "der(state.filter_rate.wavelength)",
-        441,
-        41,
-        "Time derivative of state.filter_rate.wavelength"
-    ),
-    derivative!(
-        "der(state.filter_rate.frequency)",
-        442,
-        42,
-        "Time derivative of state.filter_rate.frequency"
-    ),
-    derivative!(
-        "der(state.filter_rate.turn_curvature)",
-        443,
-        43,
-        "Time derivative of state.filter_rate.turn_curvature"
-    ),
-    derivative!(
-        "der(state.filter_rate.pitch_amplitude)",
-        444,
-        44,
-        "Time derivative of state.filter_rate.pitch_amplitude"
-    ),
-    derivative!(
-        "der(state.filter_rate.pitch_curvature_amplitude)",
-        445,
-        45,
-        "Time derivative of state.filter_rate.pitch_curvature_amplitude"
-    ),
-    derivative!(
-        "der(state.filter_rate.pitch_phase)",
-        446,
-        46,
-        "Time derivative of state.filter_rate.pitch_phase"
-    ),
-    derivative!(
-        "der(state.filter_rate.dive_curvature)",
-        447,
-        47,
-        "Time derivative of state.filter_rate.dive_curvature"
-    ),
-    derivative!(
-        "der(state.filter_rate.current_x)",
-        448,
-        48,
-        "Time derivative of state.filter_rate.current_x"
-    ),
-    derivative!(
-        "der(state.filter_rate.current_y)",
-        449,
-        49,
-        "Time derivative of state.filter_rate.current_y"
-    ),
-    derivative!(
-        "der(state.filter_rate.current_z)",
-        450,
-        50,
-        "Time derivative of state.filter_rate.current_z"
-    ),
-    derivative!(
-        "der(state.filter_rate.envelope_c0)",
-        451,
-        51,
-        "Time derivative of state.filter_rate.envelope_c0"
-    ),
-    derivative!(
-        "der(state.filter_rate.envelope_c1)",
-        452,
-        52,
-        "Time derivative of state.filter_rate.envelope_c1"
-    ),
-    derivative!(
-        "der(state.filter_rate.envelope_c2)",
-        453,
-        53,
-        "Time derivative of state.filter_rate.envelope_c2"
-    ),
-    derivative!(
-        "der(state.filter_rate.curvature[1])",
-        454,
-        54,
-        "Time derivative of state.filter_rate.curvature[1]"
-    ),
-    derivative!(
-        "der(state.filter_rate.curvature[2])",
-        455,
-        55,
-        "Time derivative of state.filter_rate.curvature[2]"
-    ),
-    derivative!(
-        "der(state.filter_rate.curvature[3])",
-        456,
-        56,
-        "Time derivative of state.filter_rate.curvature[3]"
-    ),
-    derivative!(
-        "der(state.filter_rate.curvature[4])",
-        457,
-        57,
-        "Time derivative of state.filter_rate.curvature[4]"
-    ),
-    derivative!(
-        "der(state.filter_rate.curvature[5])",
-        458,
-        58,
-        "Time derivative of state.filter_rate.curvature[5]"
-    ),
-    derivative!(
-        "der(state.filter_rate.curvature[6])",
-        459,
-        59,
-        "Time derivative of state.filter_rate.curvature[6]"
-    ),
-    derivative!(
-        "der(state.filter_rate.curvature[7])",
-        460,
-        60,
-        "Time derivative of state.filter_rate.curvature[7]"
-    ),
-    derivative!(
-        "der(state.filter_rate.curvature[8])",
-        461,
-        61,
-        "Time derivative of state.filter_rate.curvature[8]"
-    ),
-    derivative!(
-        "der(state.energy.fluid)",
-        462,
-        62,
-        "Time derivative of state.energy.fluid"
-    ),
-    derivative!(
-        "der(state.energy.actuation)",
-        463,
-        63,
-        "Time derivative of state.energy.actuation"
-    ),
-    derivative!(
-        "der(state.water[1])",
-        464,
-        64,
-        "Time derivative of state.water[1]"
-    ),
-    derivative!(
-        "der(state.water[2])",
-        465,
-        65,
-        "Time derivative of state.water[2]"
-    ),
-    derivative!(
-        "der(state.water[3])",
-        466,
-        66,
-        "Time derivative of state.water[3]"
-    ),
 ];
+
+/// The outputs' rows, in table order.
+static OUTPUTS: &[Variable] = &[
+    output!("head.x", 200, Real, Continuous, Some("m"), "Nose position x", On::State(state::POSITION), o => o.head_x),
+    output!("head.y", 201, Real, Continuous, Some("m"), "Nose position y", On::State(state::POSITION + 1), o => o.head_y),
+    output!("head.heading", 202, Real, Continuous, Some("rad"), "Yaw of the nose direction, unwrapped", On::Attitude, o => o.heading),
+    output!("head.vx", 203, Real, Continuous, Some("m/s"), "Nose velocity x over ground, world frame", On::State(state::VELOCITY), o => o.head_vx),
+    output!("head.vy", 204, Real, Continuous, Some("m/s"), "Nose velocity y over ground, world frame", On::State(state::VELOCITY + 1), o => o.head_vy),
+    output!("head.forward_speed", 205, Real, Continuous, Some("m/s"), "Horizontal nose velocity over ground along the horizontal nose direction", On::HorizontalVelocity, o => o.forward_speed),
+    output!("head.lateral_speed", 206, Real, Continuous, Some("m/s"), "Horizontal nose velocity over ground across the horizontal nose direction, positive to the nose's left", On::HorizontalVelocity, o => o.lateral_speed),
+    output!("head.yaw_rate", 207, Real, Continuous, Some("rad/s"), "Time derivative of head.heading", On::AttitudeRate, o => o.yaw_rate),
+    output!("tail.x", 208, Real, Continuous, Some("m"), "Tail tip position x", On::BodyPoint(state::POSITION), o => o.tail_x),
+    output!("tail.y", 209, Real, Continuous, Some("m"), "Tail tip position y", On::BodyPoint(state::POSITION + 1), o => o.tail_y),
+    output!("com.x", 210, Real, Continuous, Some("m"), "Centre of mass x", On::BodyPoint(state::POSITION), o => o.com_x),
+    output!("com.y", 211, Real, Continuous, Some("m"), "Centre of mass y", On::BodyPoint(state::POSITION + 1), o => o.com_y),
+    output!("power.fluid", 212, Real, Continuous, Some("W"), "P_f: power transferred to the fluid", On::Loads, o => o.power_fluid),
+    output!("power.actuation", 213, Real, Continuous, Some("W"), "P_act: power delivered by the actuators", On::Loads, o => o.power_actuation),
+    output!("energy.fluid", 214, Real, Continuous, Some("J"), "Time integral of P_f since initialisation", On::State(state::ENERGY_FLUID), o => o.energy_fluid),
+    output!("energy.actuation", 215, Real, Continuous, Some("J"), "Time integral of P_act since initialisation", On::State(state::ENERGY_ACTUATION), o => o.energy_actuation),
+    output!("cycle.count", 216, Integer, Discrete, None, "Completed gait cycles", On::Events, o => o.cycle_count),
+    output!("cycle.mean_speed", 217, Real, Discrete, Some("m/s"), "Mean speed through the water over the last completed cycle (0 before)", On::Events, o => o.cycle_mean_speed),
+    output!("cycle.mean_power", 218, Real, Discrete, Some("W"), "Mean fluid power over the last completed cycle (0 before)", On::Events, o => o.cycle_mean_power),
+    output!("cycle.efficiency", 219, Real, Discrete, Some("1"), "eta_f over the last completed cycle (0 before)", On::Events, o => o.cycle_efficiency),
+    output!("cycle.strouhal", 220, Real, Discrete, Some("1"), "Strouhal number over the last completed cycle (0 before)", On::Events, o => o.cycle_strouhal),
+    output!("torque.bending[1]", 221, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.1 L", On::Loads, o => o.bending[0]),
+    output!("torque.bending[2]", 222, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.2 L", On::Loads, o => o.bending[1]),
+    output!("torque.bending[3]", 223, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.3 L", On::Loads, o => o.bending[2]),
+    output!("torque.bending[4]", 224, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.4 L", On::Loads, o => o.bending[3]),
+    output!("torque.bending[5]", 225, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.5 L", On::Loads, o => o.bending[4]),
+    output!("torque.bending[6]", 226, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.6 L", On::Loads, o => o.bending[5]),
+    output!("torque.bending[7]", 227, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.7 L", On::Loads, o => o.bending[6]),
+    output!("torque.bending[8]", 228, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.8 L", On::Loads, o => o.bending[7]),
+    output!("torque.bending[9]", 229, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.9 L", On::Loads, o => o.bending[8]),
+    output!("head.z", 230, Real, Continuous, Some("m"), "Nose height z (e3 up)", On::State(state::POSITION + 2), o => o.head_z),
+    output!("head.vz", 231, Real, Continuous, Some("m/s"), "Nose velocity z over ground, world frame", On::State(state::VELOCITY + 2), o => o.head_vz),
+    output!("head.pitch", 232, Real, Continuous, Some("rad"), "Pitch of the nose direction, asin(n.e3), nose up positive", On::Attitude, o => o.pitch),
+    output!("head.roll", 233, Real, Continuous, Some("rad"), "Roll about the nose direction, right side down positive, unwrapped", On::Attitude, o => o.roll),
+    output!("head.pitch_rate", 234, Real, Continuous, Some("rad/s"), "Time derivative of head.pitch", On::AttitudeRate, o => o.pitch_rate),
+    output!("head.roll_rate", 235, Real, Continuous, Some("rad/s"), "Time derivative of head.roll", On::AttitudeRate, o => o.roll_rate),
+    output!("tail.z", 236, Real, Continuous, Some("m"), "Tail tip position z", On::BodyPoint(state::POSITION + 2), o => o.tail_z),
+    output!("com.z", 237, Real, Continuous, Some("m"), "Centre of mass z", On::BodyPoint(state::POSITION + 2), o => o.com_z),
+    output!("energy.kinetic", 238, Real, Continuous, Some("J"), "KE: kinetic energy of the body, over ground", On::KineticEnergy, o => o.kinetic_energy),
+    output!("head.speed_through_water", 239, Real, Continuous, Some("m/s"), "|V0 - U_c|: the nose's speed through the water", On::SpeedThroughWater, o => o.speed_through_water),
+    output!("cycle.mean_ground_speed", 240, Real, Discrete, Some("m/s"), "Mean speed over ground over the last completed cycle (0 before)", On::Events, o => o.cycle_mean_ground_speed),
+    output!("torque.pitch_bending[1]", 241, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.1 L", On::Loads, o => o.pitch_bending[0]),
+    output!("torque.pitch_bending[2]", 242, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.2 L", On::Loads, o => o.pitch_bending[1]),
+    output!("torque.pitch_bending[3]", 243, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.3 L", On::Loads, o => o.pitch_bending[2]),
+    output!("torque.pitch_bending[4]", 244, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.4 L", On::Loads, o => o.pitch_bending[3]),
+    output!("torque.pitch_bending[5]", 245, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.5 L", On::Loads, o => o.pitch_bending[4]),
+    output!("torque.pitch_bending[6]", 246, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.6 L", On::Loads, o => o.pitch_bending[5]),
+    output!("torque.pitch_bending[7]", 247, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.7 L", On::Loads, o => o.pitch_bending[6]),
+    output!("torque.pitch_bending[8]", 248, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.8 L", On::Loads, o => o.pitch_bending[7]),
+    output!("torque.pitch_bending[9]", 249, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.9 L", On::Loads, o => o.pitch_bending[8]),
+    output!("torque.torsion[1]", 250, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.1 L", On::Loads, o => o.torsion[0]),
+    output!("torque.torsion[2]", 251, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.2 L", On::Loads, o => o.torsion[1]),
+    output!("torque.torsion[3]", 252, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.3 L", On::Loads, o => o.torsion[2]),
+    output!("torque.torsion[4]", 253, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.4 L", On::Loads, o => o.torsion[3]),
+    output!("torque.torsion[5]", 254, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.5 L", On::Loads, o => o.torsion[4]),
+    output!("torque.torsion[6]", 255, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.6 L", On::Loads, o => o.torsion[5]),
+    output!("torque.torsion[7]", 256, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.7 L", On::Loads, o => o.torsion[6]),
+    output!("torque.torsion[8]", 257, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.8 L", On::Loads, o => o.torsion[7]),
+    output!("torque.torsion[9]", 258, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.9 L", On::Loads, o => o.torsion[8]),
+];
+
+/// The row of gait input `k` (filter order): value reference FIRST_INPUT + k.
+fn input_row(k: usize, input: &GaitInput) -> Variable {
+    Variable {
+        name: input.name,
+        value_reference: FIRST_INPUT + k as u32,
+        var_type: VarType::Real,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        start: None,
+        unit: Some(input.unit),
+        min: Some(input.min),
+        max: Some(input.max),
+        description: input.description,
+        access: Access::Input {
+            get: input.get,
+            set: input.set,
+        },
+    }
+}
+
+/// Text built once for the table, which lives as long as the process.
+fn kept(text: String) -> &'static str {
+    Box::leak(text.into_boxed_str())
+}
+
+/// The row of continuous state `index`: value reference FIRST_STATE + index.
+fn state_row(index: usize, state: &StateElement) -> Variable {
+    Variable {
+        name: kept(format!("state.{}", state.name)),
+        value_reference: FIRST_STATE + index as u32,
+        var_type: VarType::Real,
+        causality: Causality::Local,
+        variability: Variability::Continuous,
+        start: None,
+        unit: state.unit,
+        min: None,
+        max: None,
+        description: kept(state.description.clone()),
+        access: Access::State { index },
+    }
+}
+
+/// The row of the derivative of state `index`: value reference FIRST_DERIVATIVE + index.
+fn derivative_row(index: usize, state: &StateElement) -> Variable {
+    Variable {
+        name: kept(format!("der(state.{})", state.name)),
+        value_reference: FIRST_DERIVATIVE + index as u32,
+        var_type: VarType::Real,
+        causality: Causality::Local,
+        variability: Variability::Continuous,
+        start: None,
+        unit: None,
+        min: None,
+        max: None,
+        description: kept(format!("Time derivative of state.{}", state.name)),
+        access: Access::Derivative { index },
+    }
+}
+
+/// The whole table: parameters, inputs, outputs, states, derivatives.
+fn table() -> Vec<Variable> {
+    let states: Vec<StateElement> = layout::states().collect();
+    let inputs = GAIT_INPUTS.iter().enumerate().map(|(k, u)| input_row(k, u));
+    let state_rows = states.iter().enumerate().map(|(i, y)| state_row(i, y));
+    let derivative_rows = states.iter().enumerate().map(|(i, y)| derivative_row(i, y));
+    PARAMETERS
+        .iter()
+        .copied()
+        .chain(inputs)
+        .chain(OUTPUTS.iter().copied())
+        .chain(state_rows)
+        .chain(derivative_rows)
+        .collect()
+}
 
 /// Every variable, in table order.
 pub fn variables() -> &'static [Variable] {
-    TABLE
+    static TABLE: OnceLock<Vec<Variable>> = OnceLock::new();
+    TABLE.get_or_init(table)
 }
 
 /// The start value of a variable: the model's default parameters and inputs.
@@ -1426,7 +567,7 @@ pub fn start_text(v: &Variable) -> Option<String> {
 
 /// The row of a value reference of a given type.
 pub fn find(var_type: VarType, value_reference: u32) -> Option<&'static Variable> {
-    TABLE
+    variables()
         .iter()
         .find(|v| v.var_type == var_type && v.value_reference == value_reference)
 }
@@ -1434,7 +575,7 @@ pub fn find(var_type: VarType, value_reference: u32) -> Option<&'static Variable
 /// A GUID derived from the content of the table (change the interface, the GUID changes).
 pub fn guid() -> &'static str {
     static GUID: OnceLock<String> = OnceLock::new();
-    GUID.get_or_init(|| guid_of(TABLE))
+    GUID.get_or_init(|| guid_of(variables()))
 }
 
 /// The GUID of any variable table (the published one is `guid_of(variables())`);
@@ -1478,15 +619,15 @@ mod tests {
 
     #[test]
     fn names_and_value_references_are_unique() {
-        let names: HashSet<_> = TABLE.iter().map(|v| v.name).collect();
-        let vrs: HashSet<_> = TABLE.iter().map(|v| v.value_reference).collect();
-        assert_eq!(names.len(), TABLE.len());
-        assert_eq!(vrs.len(), TABLE.len());
+        let names: HashSet<_> = variables().iter().map(|v| v.name).collect();
+        let vrs: HashSet<_> = variables().iter().map(|v| v.value_reference).collect();
+        assert_eq!(names.len(), variables().len());
+        assert_eq!(vrs.len(), variables().len());
     }
 
     #[test]
     fn start_values_lie_within_bounds_and_accessors_round_trip() {
-        for v in TABLE {
+        for v in variables() {
             if let Some(s) = start_value(v) {
                 assert!(
                     v.var_type == VarType::Boolean || v.in_range(s),
@@ -1501,7 +642,10 @@ mod tests {
                 assert_eq!(p, Params::default(), "{}", v.name);
             }
         }
-        let f = TABLE.iter().find(|v| v.name == "gait.frequency").unwrap();
+        let f = variables()
+            .iter()
+            .find(|v| v.name == "gait.frequency")
+            .unwrap();
         assert_eq!(start_value(f), Some(1.0 / 0.75));
     }
 
@@ -1528,5 +672,85 @@ mod tests {
         let mut changed = variables().to_vec();
         changed[0].description = "another description";
         assert_ne!(guid_of(&changed), guid());
+    }
+
+    /// Every declared gait input has its row, value reference FIRST_INPUT plus
+    /// its index, with the declared name, unit, bounds and accessors; and no
+    /// other row is an input.
+    #[test]
+    fn every_declared_input_is_a_row_at_its_index() {
+        let inputs: Vec<&Variable> = variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+            .collect();
+        assert_eq!(inputs.len(), GAIT_INPUTS.len());
+        let mut values = GaitInputs::default();
+        for (k, input) in GAIT_INPUTS.iter().enumerate() {
+            let row = find(VarType::Real, FIRST_INPUT + k as u32)
+                .unwrap_or_else(|| panic!("{} has no row", input.name));
+            assert_eq!(
+                (row.name, row.unit, row.min, row.max, row.description),
+                (
+                    input.name,
+                    Some(input.unit),
+                    Some(input.min),
+                    Some(input.max),
+                    input.description
+                )
+            );
+            let Access::Input { get, set } = row.access else {
+                panic!("{} is not an input", row.name);
+            };
+            set(&mut values, 0.5 + k as f64);
+            assert_eq!(get(&values), 0.5 + k as f64, "{}", row.name);
+            assert_eq!(values.to_array()[k], 0.5 + k as f64, "{}", row.name);
+        }
+    }
+
+    /// State i is the row FIRST_STATE + i and its derivative FIRST_DERIVATIVE
+    /// + i, named after the declaration's i-th state.
+    #[test]
+    fn every_declared_state_and_its_derivative_is_a_row_at_its_index() {
+        let states: Vec<StateElement> = layout::states().collect();
+        assert_eq!(states.len(), state::LEN);
+        for (i, declared) in states.iter().enumerate() {
+            let row = find(VarType::Real, FIRST_STATE + i as u32).expect("a state row");
+            assert_eq!(row.name, format!("state.{}", declared.name));
+            assert_eq!(
+                (row.unit, row.description),
+                (declared.unit, declared.description.as_str())
+            );
+            assert!(matches!(row.access, Access::State { index } if index == i));
+            let row = find(VarType::Real, FIRST_DERIVATIVE + i as u32).expect("a derivative row");
+            assert_eq!(row.name, format!("der(state.{})", declared.name));
+            assert!(matches!(row.access, Access::Derivative { index } if index == i));
+        }
+        let locals = variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Local)
+            .count();
+        assert_eq!(locals, 2 * state::LEN);
+        let q4 = find(VarType::Real, FIRST_STATE + state::ORIENTATION as u32 + 3).unwrap();
+        assert_eq!(q4.name, "state.head.q[4]");
+        let rate = FIRST_STATE + (state::FILTER_RATE + layout::CONTROL_CURVATURE) as u32;
+        assert_eq!(
+            find(VarType::Real, rate).unwrap().name,
+            "state.filter_rate.curvature[1]"
+        );
+    }
+
+    /// The outputs that change only at events are the discrete ones.
+    #[test]
+    fn the_discrete_outputs_depend_on_events_alone() {
+        for v in variables() {
+            if let Access::Output { depends, .. } = v.access {
+                assert_eq!(
+                    depends == On::Events,
+                    v.variability == Variability::Discrete,
+                    "{}",
+                    v.name
+                );
+            }
+        }
     }
 }

@@ -20,31 +20,8 @@ use super::params::{GaitLaw, Params};
 
 mod in_plane;
 
-/// Layout of the state vector.
-pub mod state {
-    use super::N_FILTERS;
-    /// r0, world frame, m.
-    pub const POSITION: usize = 0;
-    /// The head's orientation R0 as a quaternion (w, x, y, z), not necessarily of unit norm.
-    pub const ORIENTATION: usize = 3;
-    /// V0 = dr0/dt, world frame, m/s.
-    pub const VELOCITY: usize = 7;
-    /// w0, world frame, rad/s.
-    pub const ANGULAR_VELOCITY: usize = 10;
-    /// Wave phase phi, rad.
-    pub const PHASE: usize = 13;
-    /// Filter values, in `GaitInputs::to_array` order.
-    pub const FILTER: usize = 14;
-    /// Filter rates.
-    pub const FILTER_RATE: usize = FILTER + N_FILTERS;
-    /// E_f = integral P_f dt, J.
-    pub const ENERGY_FLUID: usize = FILTER_RATE + N_FILTERS;
-    /// E_act = integral P_act dt, J.
-    pub const ENERGY_ACTUATION: usize = ENERGY_FLUID + 1;
-    /// integral U_c dt: how far the water has moved, world frame, m.
-    pub const WATER_DISPLACEMENT: usize = ENERGY_ACTUATION + 1;
-    pub const LEN: usize = WATER_DISPLACEMENT + 3;
-}
+/// Layout of the state vector, declared in [`crate::layout`].
+pub use super::layout::state;
 
 pub type State<T = f64> = [T; state::LEN];
 

@@ -12,43 +12,13 @@ use super::jet::Jet;
 use super::math::Real;
 use super::params::{CONTROL_POINTS, GaitLaw};
 
-/// Filtered inputs, in the order of `GaitInputs::to_array`.
-pub const N_FILTERS: usize = 24;
-pub const AMPLITUDE: usize = 0;
-pub const CURVATURE_AMPLITUDE: usize = 1;
-pub const ALPHA: usize = 2;
-pub const WAVELENGTH: usize = 3;
-pub const FREQUENCY: usize = 4;
-pub const TURN: usize = 5;
-pub const PITCH_AMPLITUDE: usize = 6;
-pub const PITCH_CURVATURE_AMPLITUDE: usize = 7;
-pub const PITCH_PHASE: usize = 8;
-pub const DIVE: usize = 9;
-/// U_c, world frame (spec-3d section 4): x, y, z at CURRENT, CURRENT + 1, CURRENT + 2.
-pub const CURRENT: usize = 10;
-/// Law 3's envelope coefficients e0, e1, e2 at ENVELOPE, ENVELOPE + 1, ENVELOPE + 2.
-pub const ENVELOPE: usize = 13;
-/// Law 4's control-point curvatures c_1..c_8 at CONTROL_CURVATURE..CONTROL_CURVATURE + 8.
-pub const CONTROL_CURVATURE: usize = 16;
-
-/// The inputs that start at 0 so that the body starts straight (spec section 3,
-/// spec-3d section 3); every other filter starts at its input.
-const START_AT_ZERO: [usize; 14] = [
-    AMPLITUDE,
-    CURVATURE_AMPLITUDE,
-    TURN,
-    PITCH_AMPLITUDE,
-    PITCH_CURVATURE_AMPLITUDE,
-    DIVE,
-    CONTROL_CURVATURE,
-    CONTROL_CURVATURE + 1,
-    CONTROL_CURVATURE + 2,
-    CONTROL_CURVATURE + 3,
-    CONTROL_CURVATURE + 4,
-    CONTROL_CURVATURE + 5,
-    CONTROL_CURVATURE + 6,
-    CONTROL_CURVATURE + 7,
-];
+// The filtered inputs, in the order of `GaitInputs::to_array`, and the filters
+// that start at 0 so that the body starts straight: declared in `crate::layout`.
+use super::layout::START_AT_ZERO;
+pub use super::layout::{
+    ALPHA, AMPLITUDE, CONTROL_CURVATURE, CURRENT, CURVATURE_AMPLITUDE, DIVE, ENVELOPE, FREQUENCY,
+    N_FILTERS, PITCH_AMPLITUDE, PITCH_CURVATURE_AMPLITUDE, PITCH_PHASE, TURN, WAVELENGTH,
+};
 
 /// The critically damped filter of spec section 3: p'' = w^2 (p_in - p) - 2 w p', w = 1/tau.
 #[inline]

@@ -14,6 +14,7 @@ pub mod geometry;
 pub mod integrator;
 pub mod jet;
 pub mod kinematics;
+pub mod layout;
 pub mod loads;
 pub mod math;
 pub mod outputs;

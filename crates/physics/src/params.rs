@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::ModelError;
+use super::layout::{self, GAIT_INPUTS, N_FILTERS};
 use super::profile::BodyProfile;
 
 /// Body dimensions and density (spec section 2). Lengths in m, density in kg/m^3.
@@ -415,18 +416,6 @@ pub struct GaitInputs {
 /// Law 4's number of curvature control points, nose and tail tip included.
 pub const CONTROL_POINTS: usize = 8;
 
-/// The FMU names of law 4's control-point curvatures, in order.
-pub const CURVATURE_NAMES: [&str; CONTROL_POINTS] = [
-    "gait.curvature[1]",
-    "gait.curvature[2]",
-    "gait.curvature[3]",
-    "gait.curvature[4]",
-    "gait.curvature[5]",
-    "gait.curvature[6]",
-    "gait.curvature[7]",
-    "gait.curvature[8]",
-];
-
 /// Law 3's normalisation e0 + e1 + e2 = p(1) must be at least this fraction of
 /// |e0| + |e1| + |e2|, which bounds |E(s)| <= 1000 along the body (|p(s)| <= sum |e_i|
 /// on [0, 1]). Zero would make the law singular, and a sum that changed sign would
@@ -485,37 +474,11 @@ impl GaitInputs {
         }
     }
 
-    /// The values as an array in filter order: A, K0, alpha, lambda, f, K_turn,
-    /// B, K0_p, phi_p, K_dive, U_c (x, y, z), e0, e1, e2, the eight control-point
-    /// curvatures; `gait::N_FILTERS` long.
-    pub fn to_array(&self) -> [f64; 24] {
-        let c = &self.curvature;
-        [
-            self.amplitude,
-            self.curvature_amplitude,
-            self.alpha,
-            self.wavelength,
-            self.frequency,
-            self.turn_curvature,
-            self.pitch_amplitude,
-            self.pitch_curvature_amplitude,
-            self.pitch_phase,
-            self.dive_curvature,
-            self.current_x,
-            self.current_y,
-            self.current_z,
-            self.envelope_c0,
-            self.envelope_c1,
-            self.envelope_c2,
-            c[0],
-            c[1],
-            c[2],
-            c[3],
-            c[4],
-            c[5],
-            c[6],
-            c[7],
-        ]
+    /// The values as an array in filter order (the declaration of
+    /// [`crate::layout`]): A, K0, alpha, lambda, f, K_turn, B, K0_p, phi_p,
+    /// K_dive, U_c (x, y, z), e0, e1, e2, the eight control-point curvatures.
+    pub fn to_array(&self) -> [f64; N_FILTERS] {
+        layout::values(self)
     }
 
     /// The water's velocity, world frame, m/s.
@@ -524,32 +487,11 @@ impl GaitInputs {
     }
 
     pub fn validate(&self) -> Result<(), ModelError> {
-        let named = [
-            ("gait.amplitude", self.amplitude),
-            ("gait.curvature_amplitude", self.curvature_amplitude),
-            ("gait.alpha", self.alpha),
-            ("gait.wavelength", self.wavelength),
-            ("gait.frequency", self.frequency),
-            ("gait.turn_curvature", self.turn_curvature),
-            ("gait.pitch_amplitude", self.pitch_amplitude),
-            (
-                "gait.pitch_curvature_amplitude",
-                self.pitch_curvature_amplitude,
-            ),
-            ("gait.pitch_phase", self.pitch_phase),
-            ("gait.dive_curvature", self.dive_curvature),
-            ("water.current_x", self.current_x),
-            ("water.current_y", self.current_y),
-            ("water.current_z", self.current_z),
-            ("gait.envelope_c0", self.envelope_c0),
-            ("gait.envelope_c1", self.envelope_c1),
-            ("gait.envelope_c2", self.envelope_c2),
-        ];
-        let curvatures = CURVATURE_NAMES.into_iter().zip(self.curvature);
-        for (name, value) in named.into_iter().chain(curvatures) {
+        for input in &GAIT_INPUTS {
+            let value = (input.get)(self);
             if !value.is_finite() {
                 return Err(ModelError::InvalidInput {
-                    name,
+                    name: input.name,
                     value,
                     reason: "must be finite",
                 });
