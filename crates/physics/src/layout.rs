@@ -34,7 +34,8 @@ pub struct GaitInput {
     /// Its name wherever it is set or refused (the FMU variable, [`crate::ModelError`]).
     pub name: &'static str,
     pub unit: &'static str,
-    /// The range an importer may set.
+    /// The range a caller may set (the FMU checks it; `GaitInputs::validate`
+    /// checks what the model itself needs).
     pub min: f64,
     pub max: f64,
     pub description: &'static str,
