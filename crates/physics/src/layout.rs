@@ -248,7 +248,7 @@ macro_rules! state_blocks {
     ($($(#[$doc:meta])* $index:ident: $name:literal, $elements:expr, $unit:expr, $description:literal;)*) => {
         /// Layout of the state vector.
         pub mod state {
-            use super::{Elements::*, StateBlock, Unit::*, XYZ};
+            use super::{Elements::*, StateBlock, Unit::*, NUMBERED};
 
             #[allow(non_camel_case_types, clippy::upper_case_acronyms)]
             enum Block {
@@ -284,18 +284,18 @@ macro_rules! state_blocks {
     };
 }
 
-/// The labels of a vector's components in descriptions.
-const XYZ: [&str; 3] = ["1", "2", "3"];
+/// The labels of a vector's components, numbered from 1, in descriptions.
+const NUMBERED: [&str; 3] = ["1", "2", "3"];
 
 state_blocks! {
     /// r0, world frame, m.
-    POSITION: "head.r", Components(&XYZ), Of("m"), "r0: nose position, world frame, component {}";
+    POSITION: "head.r", Components(&NUMBERED), Of("m"), "r0: nose position, world frame, component {}";
     /// The head's orientation R0 as a quaternion (w, x, y, z), not necessarily of unit norm.
     ORIENTATION: "head.q", Components(&["w", "x", "y", "z"]), Of("1"), "Head orientation quaternion, component {} (not necessarily of unit norm)";
     /// V0 = dr0/dt, world frame, m/s.
-    VELOCITY: "head.v", Components(&XYZ), Of("m/s"), "V0: nose velocity over ground, world frame, component {}";
+    VELOCITY: "head.v", Components(&NUMBERED), Of("m/s"), "V0: nose velocity over ground, world frame, component {}";
     /// w0, world frame, rad/s.
-    ANGULAR_VELOCITY: "head.w", Components(&XYZ), Of("rad/s"), "w0: head angular velocity, world frame, component {}";
+    ANGULAR_VELOCITY: "head.w", Components(&NUMBERED), Of("rad/s"), "w0: head angular velocity, world frame, component {}";
     /// Wave phase phi, rad.
     PHASE: "phase", One, Of("rad"), "phi: wave phase";
     /// Filter values, in filter order (`GaitInputs::to_array`).
@@ -307,7 +307,7 @@ state_blocks! {
     /// E_act = integral P_act dt, J.
     ENERGY_ACTUATION: "energy.actuation", One, Of("J"), "E_act: time integral of P_act";
     /// integral U_c dt: how far the water has moved, world frame, m.
-    WATER_DISPLACEMENT: "water", Components(&XYZ), Of("m"), "Time integral of the current: water displacement, component {}";
+    WATER_DISPLACEMENT: "water", Components(&NUMBERED), Of("m"), "Time integral of the current: water displacement, component {}";
 }
 
 /// Every state, in the order of the state vector.
