@@ -1,11 +1,10 @@
-//! The imposed strain (spec section 3, spec-3d section 3): input filters, phase,
-//! and the curvature laws in both bending planes plus the uniform turn and dive
-//! curvatures, each written once over [`Jet`] so that K, dK/dt and d2K/dt2 are
-//! exact.
+//! The imposed strain (docs/model.md §3, §3-D 3): input filters, phase, and the
+//! curvature law in both bending planes plus the uniform turn and dive curvatures,
+//! each written once over [`Jet`] so that K, dK/dt and d2K/dt2 are exact.
 //!
-//! Laws 1 and 2 share an exponential envelope; law 3 (issue 12) replaces it with a
-//! normalised quadratic polynomial; law 4 takes K3 from a cubic spline through eight
-//! control-point curvatures, linear in them, so that its jets are exact too.
+//! Each law is a type of its own in `laws/`, listed in the table of `laws/mod.rs`;
+//! this module holds what they share: the filters' jets, the wave's angle, and
+//! [`GaitJets`], the coefficients of the law in force at one instant.
 use std::f64::consts::TAU;
 
 use super::jet::Jet;
@@ -20,7 +19,7 @@ pub use super::layout::{
     N_FILTERS, PITCH_AMPLITUDE, PITCH_CURVATURE_AMPLITUDE, PITCH_PHASE, TURN, WAVELENGTH,
 };
 
-/// The critically damped filter of spec section 3: p'' = w^2 (p_in - p) - 2 w p', w = 1/tau.
+/// The critically damped filter of docs/model.md §3: p'' = w^2 (p_in - p) - 2 w p', w = 1/tau.
 #[inline]
 pub fn filter_acceleration<T: Real>(target: T, value: T, rate: T, time_constant: f64) -> T {
     let w = 1.0 / time_constant;
@@ -67,7 +66,7 @@ pub struct Filters<'a, T: Real> {
 }
 
 impl<T: Real> Filters<'_, T> {
-    /// Filter `i`'s value, rate and acceleration (the filter's own law, spec section 3).
+    /// Filter `i`'s value, rate and acceleration (the filter's own law, docs/model.md §3).
     #[inline]
     pub fn jet(&self, i: usize) -> Jet<T> {
         let (value, rate) = (self.values[i], self.rates[i]);
@@ -108,7 +107,7 @@ pub struct GaitJets<T: Real = f64> {
 }
 
 impl<T: Real> GaitJets<T> {
-    /// The jets of the filtered inputs and of phi, with dphi/dt = 2 pi f (spec section 3).
+    /// The jets of the filtered inputs and of phi, with dphi/dt = 2 pi f (docs/model.md §3).
     pub fn new(
         law: GaitLaw,
         length: f64,

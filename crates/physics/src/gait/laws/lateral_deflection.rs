@@ -1,6 +1,6 @@
 //! Law 1 (docs/model.md §3): the curvature is d2y/dX2 of Tytell's lateral deflection
 //! y = A e^{alpha(X/L-1)} sin(kX - phi), and in the pitch plane K2 = -d2z/dX2 of
-//! z = B e^{alpha(X/L-1)} sin(kX - phi - phi_p) (spec-3d section 3).
+//! z = B e^{alpha(X/L-1)} sin(kX - phi - phi_p) (docs/model.md §3-D 3).
 use super::CurvatureLaw;
 use super::exponential::{self, ExponentialWaves};
 use crate::gait::{AMPLITUDE, Filters, PITCH_AMPLITUDE, Strain, Wave};
@@ -26,7 +26,7 @@ impl<T: Real> CurvatureLaw<T> for LateralDeflection<T> {
             let c_cos = (alpha_per_length * wavenumber).scale(2.0);
             (a * c_sin, a * c_cos)
         };
-        // K2 = -d2z/dX2 (spec-3d section 3).
+        // K2 = -d2z/dX2 (docs/model.md §3-D 3).
         let (ps, pc) = law_one(filters.jet(PITCH_AMPLITUDE));
         LateralDeflection {
             waves: ExponentialWaves::new(

@@ -1,5 +1,5 @@
 //! The curvature laws (docs/model.md §3), each a type implementing [`CurvatureLaw`] in
-//! a file of its own, and their table ([`laws!`] below): the code of the FMU's
+//! a file of its own, and their table (`laws!` below): the code of the FMU's
 //! `gait.law`, the name in configuration files, the description, and the type.
 //!
 //! Adding a law is its file here (the type, its [`CurvatureLaw`] implementation and its
@@ -86,7 +86,7 @@ macro_rules! laws {
     )+) => {
         $(pub mod $module;)+
 
-        /// Which curvature law drives the body (spec section 3).
+        /// Which curvature law drives the body (docs/model.md §3).
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
         #[serde(rename_all = "snake_case")]
         pub enum GaitLaw {

@@ -1,7 +1,7 @@
 //! Law 3 (docs/model.md §3): the curvature is d2y/dX2 of y = A E(X/L) sin(kX - phi),
 //! the envelope a normalised quadratic polynomial E(s) = p(s) / p(1),
 //! p = e0 + e1 s + e2 s^2; in the pitch plane K2 = -d2z/dX2 of
-//! z = B E(X/L) sin(kX - phi - phi_p) (spec-3d section 3).
+//! z = B E(X/L) sin(kX - phi - phi_p) (docs/model.md §3-D 3).
 use super::CurvatureLaw;
 use crate::gait::{AMPLITUDE, DIVE, ENVELOPE, Filters, PITCH_AMPLITUDE, PITCH_PHASE, Strain, TURN, Wave};
 use crate::jet::Jet;
@@ -94,7 +94,7 @@ pub struct PolynomialEnvelope<T: Real> {
 
 impl<T: Real> CurvatureLaw<T> for PolynomialEnvelope<T> {
     /// y with A in the yaw plane, z with B in the pitch plane, K2 = -d2z/dX2
-    /// (spec-3d section 3), both sharing the normalised envelope.
+    /// (docs/model.md §3-D 3), both sharing the normalised envelope.
     #[inline]
     fn new(filters: &Filters<'_, T>, wave: &Wave<T>, length: f64) -> Self {
         let jet = |i| filters.jet(i);
