@@ -1448,3 +1448,153 @@ impl recorded::Binding for Fmi3 {
 fn fmi3_outputs_are_bit_identical_to_the_recorded_ones() {
     recorded::check(&recorded::record::<Fmi3>(), "FMI 3");
 }
+
+// ---------------------------------------------------------------------------
+// Model exchange at degenerate states (`common::degenerate`)
+// ---------------------------------------------------------------------------
+
+use common::degenerate::{self, Exchange, Reading, Setter, Sweep};
+
+type VectorGetter3 = unsafe extern "C" fn(fmi3Instance, *mut f64, usize) -> fmi3Status;
+
+fn all_of(var_type: VarType) -> Vec<u32> {
+    variables::variables()
+        .iter()
+        .filter(|v| v.var_type == var_type)
+        .map(|v| v.value_reference)
+        .collect()
+}
+
+impl Fmu {
+    /// Runs `call`, returning what it logged.
+    fn logged<T>(&self, call: impl FnOnce() -> T) -> (T, Vec<String>) {
+        self.log.lock().unwrap().clear();
+        let result = call();
+        (result, self.messages())
+    }
+
+    fn reading(
+        &self,
+        getter: &'static str,
+        call: impl FnOnce() -> (fmi3Status, Vec<f64>),
+    ) -> Reading {
+        let ((status, values), messages) = self.logged(call);
+        Reading {
+            getter,
+            ok: status == OK,
+            values,
+            messages,
+        }
+    }
+
+    /// Time, the event indicator and every Float64 scalar.
+    fn every_float64(&self) -> (fmi3Status, Vec<f64>) {
+        let mut vrs = vec![0, EVENT_INDICATOR];
+        vrs.extend(all_of(VarType::Real));
+        self.get64(&vrs, vrs.len())
+    }
+
+    fn every_int32(&self) -> (fmi3Status, Vec<f64>) {
+        let vrs = all_of(VarType::Integer);
+        let mut v = vec![0i32; vrs.len()];
+        let s = unsafe {
+            (lib().fmi3GetInt32)(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr(), v.len())
+        };
+        (s, v.into_iter().map(f64::from).collect())
+    }
+
+    fn every_boolean(&self) -> (fmi3Status, Vec<f64>) {
+        let vrs = all_of(VarType::Boolean);
+        let mut v = vec![0u8; vrs.len()];
+        let s = unsafe {
+            (lib().fmi3GetBoolean)(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr(), v.len())
+        };
+        (s, v.into_iter().map(f64::from).collect())
+    }
+
+    /// A dense seed: every state and Float64 input moved at once, every
+    /// derivative and Float64 output asked for.
+    fn dense_directional_derivative(&self) -> (fmi3Status, Vec<f64>) {
+        let mut unknowns: Vec<u32> = (0..STATES as u32).map(|i| FIRST_DERIVATIVE + i).collect();
+        unknowns.extend(real_outputs());
+        let mut knowns = degenerate::state_references();
+        knowns.extend(
+            variables::variables()
+                .iter()
+                .filter(|v| v.var_type == VarType::Real && v.causality == Causality::Input)
+                .map(|v| v.value_reference),
+        );
+        self.directional(&unknowns, &knowns, &vec![1.0; knowns.len()])
+    }
+
+    /// fmi3GetFMUState, then its serialisation (as bytes).
+    fn serialised_state(&self) -> (fmi3Status, Vec<f64>) {
+        let mut state = null_mut();
+        let s = unsafe { (lib().fmi3GetFMUState)(self.c, &mut state) };
+        if s != OK {
+            return (s, Vec::new());
+        }
+        let mut size = 0usize;
+        let mut s = unsafe { (lib().fmi3SerializedFMUStateSize)(self.c, state, &mut size) };
+        let mut bytes = vec![0u8; size];
+        if s == OK {
+            s = unsafe { (lib().fmi3SerializeFMUState)(self.c, state, bytes.as_mut_ptr(), size) };
+        }
+        assert_eq!(unsafe { (lib().fmi3FreeFMUState)(self.c, &mut state) }, OK);
+        (s, bytes.into_iter().map(f64::from).collect())
+    }
+
+    fn vector_reading(&self, getter: &'static str, get: VectorGetter3, n: usize) -> Reading {
+        self.reading(getter, || self.vector(get, n))
+    }
+}
+
+impl Exchange for Fmu {
+    fn set(&self, setter: Setter, x: &[f64]) -> (bool, Vec<String>) {
+        let (status, messages) = self.logged(|| match setter {
+            Setter::Vector => self.set_x(x),
+            Setter::StateVariables => self.set64(&degenerate::state_references(), x),
+        });
+        (status == OK, messages)
+    }
+
+    fn readings(&self) -> Vec<Reading> {
+        let l = lib();
+        vec![
+            self.reading("fmi3GetFloat64", || self.every_float64()),
+            self.reading("fmi3GetInt32", || self.every_int32()),
+            self.reading("fmi3GetBoolean", || self.every_boolean()),
+            self.vector_reading(
+                "fmi3GetContinuousStateDerivatives",
+                l.fmi3GetContinuousStateDerivatives,
+                STATES,
+            ),
+            self.vector_reading("fmi3GetEventIndicators", l.fmi3GetEventIndicators, 1),
+            self.vector_reading("fmi3GetContinuousStates", l.fmi3GetContinuousStates, STATES),
+            self.vector_reading(
+                "fmi3GetNominalsOfContinuousStates",
+                l.fmi3GetNominalsOfContinuousStates,
+                STATES,
+            ),
+            self.reading("fmi3GetDirectionalDerivative", || {
+                self.dense_directional_derivative()
+            }),
+            self.reading("fmi3GetFMUState and fmi3SerializeFMUState", || {
+                self.serialised_state()
+            }),
+        ]
+    }
+}
+
+#[test]
+fn no_fmi3_getter_answers_a_non_finite_value_with_ok_at_a_degenerate_state() {
+    let base = Fmu::continuous().x();
+    let mut sweep = Sweep::default();
+    for case in degenerate::degenerate_states(&base) {
+        for setter in [Setter::Vector, Setter::StateVariables] {
+            sweep.check(&Fmu::continuous(), setter, &base, &case);
+        }
+    }
+    eprintln!("refused {}, accepted {}", sweep.refused, sweep.accepted);
+    sweep.assert_clean();
+}

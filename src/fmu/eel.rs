@@ -145,6 +145,23 @@ fn check_table(params: &Params, inputs: &GaitInputs) -> Result<(), String> {
     Ok(())
 }
 
+/// A directional derivative is answered only where it is finite: at a state
+/// the setters accept the tangent may still overflow (huge filter rates), and
+/// the importer is told which unknown instead of given a NaN with OK.
+fn refuse_non_finite(unknowns: &[u32], sensitivity: &[f64]) -> Result<(), String> {
+    let Some((&vr, &value)) = unknowns
+        .iter()
+        .zip(sensitivity)
+        .find(|(_, d)| !d.is_finite())
+    else {
+        return Ok(());
+    };
+    let name = variables::find(VarType::Real, vr).map_or("an unknown", |v| v.name);
+    Err(format!(
+        "the directional derivative of {name} (value reference {vr}) is {value} at this state: not finite"
+    ))
+}
+
 fn is_integration_failure(e: &ModelError) -> bool {
     matches!(
         e,
@@ -467,7 +484,8 @@ impl Model for EelFmu {
             seed,
             sensitivity,
         )
-        .map_err(Refusal::Error)
+        .map_err(Refusal::Error)?;
+        refuse_non_finite(unknowns, sensitivity).map_err(Refusal::Error)
     }
 
     fn provides_model_exchange() -> bool {

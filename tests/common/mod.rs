@@ -13,6 +13,8 @@
 //! [`Log`] records what it receives, unescaped for convenience.
 #![allow(dead_code, non_snake_case)]
 
+pub mod degenerate;
+
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, OnceLock};

@@ -71,6 +71,15 @@ pub fn check_state(y: &[f64]) -> Result<(), ModelError> {
     Ok(())
 }
 
+/// The element of `y` that differs from `old` and is the largest in magnitude:
+/// the one an importer is told about when the dynamics are not finite at `y`
+/// (the first non-finite derivative is often of a state nobody changed).
+fn largest_change(old: &State, y: &[f64]) -> Option<usize> {
+    (0..state::LEN)
+        .filter(|&i| old[i].to_bits() != y[i].to_bits())
+        .max_by(|&a, &b| y[a].abs().total_cmp(&y[b].abs()))
+}
+
 /// The outputs' parts that are constant between events: their values do not
 /// matter to a tangent (the branch of an unwrapped angle is a constant offset).
 fn constant_parts() -> Discrete {
@@ -243,14 +252,24 @@ impl Swimmer {
         self.y.copy_from_slice(y);
         self.inputs = inputs;
         self.refresh();
-        if let Some(index) = self.derivative.iter().position(|d| !d.is_finite()) {
+        if let Some(first) = self.derivative.iter().position(|d| !d.is_finite()) {
             self.y = old_y;
             self.inputs = old_inputs;
             self.refresh();
+            let (index, reason) = match largest_change(&old_y, y) {
+                Some(index) => (
+                    index,
+                    "the dynamics are not finite there (of the elements changed, this is the largest)",
+                ),
+                None => (
+                    first,
+                    "the dynamics are not finite there with these inputs (the derivative of this state is not a number)",
+                ),
+            };
             return Err(ModelError::UnusableState {
                 index,
                 value: y[index],
-                reason: "the dynamics are not finite there (the derivative of this state is not a number)",
+                reason,
             });
         }
         Ok(())
