@@ -483,12 +483,32 @@ fn every_function_in_every_state_answers_as_the_standard_says() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
+/// fmi2FreeInstance is allowed in every state: with logCalls on, the call is
+/// logged as entered (the instance is freed only past that check) and no
+/// "illegal call sequence" is.
 #[test]
 fn free_instance_works_in_every_state_and_accepts_null() {
     for st in ALL {
         let inst = drive(st);
-        // SAFETY: freeing a live instance; `forget` keeps Drop from freeing it again.
+        assert_eq!(inst.set_debug_logging(true, &["logCalls"]), OK, "{st:?}");
+        inst.log.clear();
+        // SAFETY: freeing a live instance; `forget` below keeps Drop from
+        // freeing it again (and keeps the log alive for the logger).
         unsafe { (api().fmi2FreeInstance)(inst.c) };
+        let log = &inst.log;
+        let records = log.records();
+        assert!(
+            records
+                .iter()
+                .any(|r| r.status == OK && r.text() == "fmi2FreeInstance"),
+            "fmi2FreeInstance in {st:?} was not entered: {}",
+            log.dump()
+        );
+        assert!(
+            !records.iter().any(|r| r.status == ERROR),
+            "fmi2FreeInstance in {st:?}: {}",
+            log.dump()
+        );
         std::mem::forget(inst);
     }
     // SAFETY: NULL is explicitly allowed and ignored.
