@@ -214,6 +214,7 @@ fn series_unit(s: Series) -> &'static str {
 
 /// One panel per series: observed points, the model at the start (red) and at the fit (blue).
 fn plot(path: &Path, c: &Calibration) -> Result<()> {
+    crate::fonts::register()?;
     let present: Vec<Series> = [Series::GlideSpeed, Series::SwimSpeed, Series::SwimPower]
         .into_iter()
         .filter(|s| c.residuals.iter().any(|r| r.series == *s))
@@ -252,7 +253,7 @@ fn draw_series(
     let mut chart = ChartBuilder::on(area)
         .caption(
             format!("{}: fitted {}", series_label(series), fitted.join(", ")),
-            ("sans-serif", 16),
+            (crate::fonts::FAMILY, 16),
         )
         .margin(12)
         .x_label_area_size(35)

@@ -3,6 +3,7 @@ use clap::{Parser, Subcommand};
 
 mod calibrate;
 mod config;
+mod fonts;
 mod optimize;
 mod plot;
 mod simulate;

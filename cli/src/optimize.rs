@@ -261,6 +261,7 @@ fn print_table(r: &Report) {
 }
 
 fn plot_convergence(path: &Path, r: &OptimisationResult) -> anyhow::Result<()> {
+    crate::fonts::register()?;
     let best: Vec<(f64, f64)> = r
         .generations
         .iter()
@@ -282,7 +283,7 @@ fn plot_convergence(path: &Path, r: &OptimisationResult) -> anyhow::Result<()> {
     let mut chart = ChartBuilder::on(&root)
         .caption(
             format!("GA convergence ({})", r.settings.cost.label()),
-            ("sans-serif", 20),
+            (crate::fonts::FAMILY, 20),
         )
         .margin(15)
         .x_label_area_size(40)
@@ -316,6 +317,7 @@ fn plot_convergence(path: &Path, r: &OptimisationResult) -> anyhow::Result<()> {
 /// Backbones of the initial and optimised gaits at 8 instants of a stabilised
 /// period, in the frame moving with the mean velocity.
 fn plot_shapes(path: &Path, r: &OptimisationResult) -> anyhow::Result<()> {
+    crate::fonts::register()?;
     const SAMPLES: usize = 8;
     let mut gaits = vec![("initial", r.initial.evaluation.design)];
     if let Some(o) = &r.optimised {
@@ -353,7 +355,7 @@ fn draw_shapes(
                 "{name}: A = {:.3} m, alpha = {:.2}, lambda = {:.2} m, T = {:.2} s",
                 d.amplitude, d.alpha, d.wavelength, d.period
             ),
-            ("sans-serif", 16),
+            (crate::fonts::FAMILY, 16),
         )
         .margin(10)
         .x_label_area_size(30)

@@ -3,16 +3,13 @@
 //! the other on the same x scale: from above (x-y, outlines of half-width a) and
 //! from the side (x-z, outlines of half-height b, z up).
 //!
-//! SVG carries a title, axis labels and a legend. PNG has no text at all:
-//! plotters can only rasterise text through system fonts (its `ttf` feature,
-//! fontconfig) or a font file we would have to ship, and a fresh machine may have
-//! neither, so the PNG shows the same drawing with an unlabelled grid.
+//! SVG and PNG carry the same title, axis labels, ticks and legend: the PNG's
+//! text is rasterised from the font of [`crate::fonts`], not a system font.
 use std::path::Path;
 
 use anyhow::{Result, anyhow, bail};
 use eelswimmer::Swimmer;
 use plotters::coord::Shift;
-use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -98,12 +95,14 @@ const WIDTH: u32 = 1200;
 const MARGIN: u32 = 20;
 /// Space for tick labels (SVG only).
 const LABEL_AREA: u32 = 60;
+/// The strip above each panel that holds its title, px.
+const TITLE_AREA: u32 = 40;
 
 /// Draws `trace` to an .svg or .png file, chosen by the extension: the top view
 /// above the side view, both with the same x range and metres per pixel.
 pub fn plot_swim(path: &Path, title: &str, trace: &SwimTrace) -> Result<()> {
     let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    let with_text = match extension.to_ascii_lowercase().as_str() {
+    let svg = match extension.to_ascii_lowercase().as_str() {
         "svg" => true,
         "png" => false,
         _ => bail!(
@@ -111,6 +110,7 @@ pub fn plot_swim(path: &Path, title: &str, trace: &SwimTrace) -> Result<()> {
             path.display()
         ),
     };
+    crate::fonts::register()?;
     let [top, side] = [View::Top, View::Side].map(|view| Bounds::of(trace.points(view)));
     let (Some(top), Some(side)) = (top, side) else {
         bail!("nothing to plot");
@@ -118,11 +118,11 @@ pub fn plot_swim(path: &Path, title: &str, trace: &SwimTrace) -> Result<()> {
     // Both panels span the same x range, so one metre is as long in either.
     let x = (top.x.0.min(side.x.0), top.x.1.max(side.x.1));
     let panels = [
-        (View::Top, Layout::new(Bounds { x, y: top.y }, with_text)),
-        (View::Side, Layout::new(Bounds { x, y: side.y }, with_text)),
+        (View::Top, Layout::new(Bounds { x, y: top.y })),
+        (View::Side, Layout::new(Bounds { x, y: side.y })),
     ];
     let size = (WIDTH, panels.iter().map(|(_, l)| l.height).sum());
-    if with_text {
+    if svg {
         let root = SVGBackend::new(path, size).into_drawing_area();
         draw_panels(&root, &panels, title, trace)
     } else {
@@ -192,8 +192,8 @@ struct Layout {
 }
 
 impl Layout {
-    fn new(b: Bounds, with_text: bool) -> Self {
-        let (label_area, title_area) = if with_text { (LABEL_AREA, 40) } else { (0, 0) };
+    fn new(b: Bounds) -> Self {
+        let (label_area, title_area) = (LABEL_AREA, TITLE_AREA);
         let pad = 0.05 * (b.x.1 - b.x.0).max(b.y.1 - b.y.0).max(0.1);
         let (x, y) = ((b.x.0 - pad, b.x.1 + pad), (b.y.0 - pad, b.y.1 + pad));
         let plot_width = f64::from(WIDTH - 2 * MARGIN - label_area);
@@ -231,35 +231,28 @@ fn draw<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let with_text = layout.label_area > 0;
     // The title gets its own strip so the plotting area has exactly the size Layout assumed.
     let (title_strip, body) = root.split_vertically(layout.title_area);
-    if with_text {
-        let style = TextStyle::from(("sans-serif", 20).into_font())
-            .pos(Pos::new(HPos::Center, VPos::Center));
-        let centre = (
-            WIDTH as i32 / 2,
-            layout.title_area as i32 / 2 + MARGIN as i32 / 2,
-        );
-        title_strip.draw_text(title, &style, centre)?;
-    }
+    let style = TextStyle::from((crate::fonts::FAMILY, 20).into_font())
+        .pos(Pos::new(HPos::Center, VPos::Center));
+    let centre = (
+        WIDTH as i32 / 2,
+        layout.title_area as i32 / 2 + MARGIN as i32 / 2,
+    );
+    title_strip.draw_text(title, &style, centre)?;
     let mut chart = ChartBuilder::on(&body)
         .margin(MARGIN)
         .x_label_area_size(layout.label_area)
         .y_label_area_size(layout.label_area)
         .build_cartesian_2d(layout.x.0..layout.x.1, layout.y.0..layout.y.1)?;
-    if with_text {
-        chart
-            .configure_mesh()
-            .x_desc("x (m)")
-            .y_desc(view.vertical_label())
-            .label_style(("sans-serif", 16))
-            .axis_desc_style(("sans-serif", 18))
-            .light_line_style(WHITE.mix(0.0))
-            .draw()?;
-    } else {
-        draw_unlabelled_grid(&mut chart, layout)?;
-    }
+    chart
+        .configure_mesh()
+        .x_desc("x (m)")
+        .y_desc(view.vertical_label())
+        .label_style((crate::fonts::FAMILY, 16))
+        .axis_desc_style((crate::fonts::FAMILY, 18))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
 
     for (_, outline) in trace.outlines_in(view) {
         let outline: Vec<Point> = outline.iter().map(|p| view.project(p)).collect();
@@ -277,61 +270,22 @@ where
         trace.head.iter().map(|p| view.project(p)),
         HEAD_COLOUR.stroke_width(2),
     ))?;
-    if with_text {
-        head.label("head (nose) path").legend(|(x, y)| {
-            PathElement::new(vec![(x, y), (x + 20, y)], HEAD_COLOUR.stroke_width(2))
-        });
-    }
+    head.label("head (nose) path")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], HEAD_COLOUR.stroke_width(2)));
     let tail = chart.draw_series(LineSeries::new(
         trace.tail.iter().map(|p| view.project(p)),
         TAIL_COLOUR.stroke_width(1),
     ))?;
-    if with_text {
-        tail.label("tail tip path")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], TAIL_COLOUR));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font(("sans-serif", 16))
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
-    }
+    tail.label("tail tip path")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], TAIL_COLOUR));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font((crate::fonts::FAMILY, 16))
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()?;
     Ok(())
-}
-
-/// Grid lines at round spacings and a frame, drawn without any text.
-fn draw_unlabelled_grid<DB: DrawingBackend>(
-    chart: &mut ChartContext<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
-    layout: &Layout,
-) -> DrawResult
-where
-    DB::ErrorType: 'static,
-{
-    let spacing = round_spacing((layout.x.1 - layout.x.0).max(layout.y.1 - layout.y.0) / 10.0);
-    let grid = RGBColor(210, 210, 210);
-    let ticks = |r: (f64, f64)| {
-        let first = (r.0 / spacing).ceil() as i64;
-        let last = (r.1 / spacing).floor() as i64;
-        (first..=last).map(move |i| i as f64 * spacing)
-    };
-    let (x, y) = (layout.x, layout.y);
-    let vertical = ticks(x).map(|v| PathElement::new(vec![(v, y.0), (v, y.1)], grid));
-    let horizontal = ticks(y).map(|v| PathElement::new(vec![(x.0, v), (x.1, v)], grid));
-    chart.draw_series(vertical.chain(horizontal))?;
-    let frame = vec![(x.0, y.0), (x.1, y.0), (x.1, y.1), (x.0, y.1), (x.0, y.0)];
-    chart.draw_series(std::iter::once(PathElement::new(frame, BLACK)))?;
-    Ok(())
-}
-
-/// The 1, 2 or 5 times a power of ten nearest above `raw`.
-fn round_spacing(raw: f64) -> f64 {
-    let decade = 10f64.powf(raw.log10().floor());
-    [1.0, 2.0, 5.0, 10.0]
-        .into_iter()
-        .map(|m| m * decade)
-        .find(|&s| s >= raw)
-        .unwrap_or(10.0 * decade)
 }
 
 #[cfg(test)]
@@ -344,21 +298,12 @@ mod tests {
             x: (0.0, 16.0),
             y: (-1.0, 2.0),
         };
-        for with_text in [true, false] {
-            let l = Layout::new(b, with_text);
-            let plot_w = f64::from(WIDTH - 2 * MARGIN - l.label_area);
-            let plot_h = f64::from(l.height - 2 * MARGIN - l.label_area - l.title_area);
-            let sx = (l.x.1 - l.x.0) / plot_w;
-            let sy = (l.y.1 - l.y.0) / plot_h;
-            assert!((sx - sy).abs() < 1e-12 * sx, "{sx} {sy}");
-            assert!(l.x.0 <= b.x.0 && l.x.1 >= b.x.1 && l.y.0 <= b.y.0 && l.y.1 >= b.y.1);
-        }
-    }
-
-    #[test]
-    fn round_spacing_picks_one_two_or_five_times_a_power_of_ten() {
-        assert_eq!(round_spacing(0.7), 1.0);
-        assert_eq!(round_spacing(1.3), 2.0);
-        assert_eq!(round_spacing(0.03), 0.05);
+        let l = Layout::new(b);
+        let plot_w = f64::from(WIDTH - 2 * MARGIN - l.label_area);
+        let plot_h = f64::from(l.height - 2 * MARGIN - l.label_area - l.title_area);
+        let sx = (l.x.1 - l.x.0) / plot_w;
+        let sy = (l.y.1 - l.y.0) / plot_h;
+        assert!((sx - sy).abs() < 1e-12 * sx, "{sx} {sy}");
+        assert!(l.x.0 <= b.x.0 && l.x.1 >= b.x.1 && l.y.0 <= b.y.0 && l.y.1 >= b.y.1);
     }
 }

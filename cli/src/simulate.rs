@@ -93,7 +93,7 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
     /// Draw the head and tail paths and body outlines to FILE.svg or FILE.png
-    /// (PNG carries no text: plotters needs system fonts for that).
+    /// (both with the title, axis labels, ticks and legend).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
     /// Number of body outlines drawn in the plot, evenly spread over the run.

@@ -358,14 +358,74 @@ fn the_example_configs_run() {
     }
 }
 
+/// An RGB image: its width and the pixels row by row.
+struct Image {
+    width: usize,
+    rgb: Vec<u8>,
+}
+
+impl Image {
+    fn read(path: &std::path::Path) -> Image {
+        let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+        let mut reader = decoder.read_info().unwrap();
+        let mut rgb = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut rgb).unwrap();
+        assert_eq!(info.color_type, png::ColorType::Rgb);
+        rgb.truncate(info.buffer_size());
+        Image {
+            width: info.width as usize,
+            rgb,
+        }
+    }
+
+    /// Whether the pixel is darker than mid grey: text is drawn in black.
+    fn dark(&self, row: usize, col: usize) -> bool {
+        let at = 3 * (row * self.width + col);
+        self.rgb[at..at + 3].iter().all(|&c| c < 128)
+    }
+
+    /// The lengths of the runs of dark pixels along `row`.
+    fn dark_runs(&self, row: usize) -> Vec<usize> {
+        let mut runs = vec![0];
+        for col in 0..self.width {
+            match (self.dark(row, col), runs.last_mut()) {
+                (true, Some(run)) => *run += 1,
+                (false, Some(0)) => {}
+                (false, _) => runs.push(0),
+                (true, None) => unreachable!("runs is never empty"),
+            }
+        }
+        runs.retain(|&n| n > 0);
+        runs
+    }
+}
+
+/// The PNG has the SVG's text, rasterised from the font the command carries
+/// (no system font needed): the title, in the strip above the top panel where
+/// nothing else is drawn.
 #[test]
-fn png_plot_is_written_without_needing_fonts() {
+fn png_plot_carries_the_title_without_a_system_font() {
     let dir = scratch("plot_png");
     let png = dir.join("swim.png");
     run_ok(&["simulate", "--stop", "1", "--plot", png.to_str().unwrap()]);
     let bytes = std::fs::read(&png).unwrap();
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
-    assert!(bytes.len() > 1000);
+    let image = Image::read(&png);
+    assert_eq!(image.width, 1200);
+    // The title strip (40 px) above the top panel holds the title alone: rows
+    // crossing its letters have many short dark runs, and no row there is
+    // crossed by a line (a frame, an axis, a path) of 60 px or more.
+    let rows: Vec<Vec<usize>> = (0..40).map(|row| image.dark_runs(row)).collect();
+    let letters = rows.iter().map(Vec::len).max().unwrap();
+    assert!(
+        letters >= 20,
+        "at most {letters} dark runs in a row of the title strip"
+    );
+    let longest = rows.iter().flatten().max().copied().unwrap_or(0);
+    assert!(
+        longest < 60,
+        "a dark run of {longest} px in the title strip: not text"
+    );
 }
 
 #[test]
