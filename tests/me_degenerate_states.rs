@@ -172,3 +172,37 @@ fn no_fmi2_getter_answers_a_non_finite_value_with_ok_at_a_degenerate_state() {
     eprintln!("refused {}, accepted {}", sweep.refused, sweep.accepted);
     sweep.assert_clean();
 }
+
+/// A phase moved far ahead by the importer: the event update records a
+/// sample per level passed, up to a hundred gait cycles' worth; beyond that it
+/// refuses, naming the phase, instead of recording without end (a phase of
+/// 1e300 is a state the setters accept: the dynamics are finite there).
+#[test]
+fn an_event_after_a_phase_jump_of_more_than_a_hundred_cycles_is_refused_naming_the_phase() {
+    use eelswimmer::model::dynamics::state::PHASE;
+    use eelswimmer::model::swimmer::SAMPLE_LEVEL;
+    let level_count = 100 * eelswimmer::model::cycle::SAMPLES_PER_CYCLE;
+    for (levels, refused) in [(level_count - 1, false), (level_count + 1, true), (0, true)] {
+        let inst = continuous_time();
+        let mut x = inst.vector(api().fmi2GetContinuousStates, STATES).1;
+        x[PHASE] = if levels == 0 {
+            1e300
+        } else {
+            x[PHASE] + (levels as f64 + 0.5) * SAMPLE_LEVEL
+        };
+        assert!(inst.set(Setter::Vector, &x).0, "phase {}", x[PHASE]);
+        assert_eq!(unsafe { (api().fmi2EnterEventMode)(inst.c) }, OK);
+        let mut info = fmi2EventInfo::default();
+        let (status, messages) =
+            inst.logged(|| unsafe { (api().fmi2NewDiscreteStates)(inst.c, &mut info) });
+        if refused {
+            assert_eq!(status, ERROR, "phase {}", x[PHASE]);
+            assert!(
+                messages.iter().any(|m| m.contains("state.phase")),
+                "{messages:?}"
+            );
+        } else {
+            assert_eq!(status, OK, "phase {}: {messages:?}", x[PHASE]);
+        }
+    }
+}

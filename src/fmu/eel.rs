@@ -173,6 +173,9 @@ fn is_integration_failure(e: &ModelError) -> bool {
 
 const PHASE: usize = crate::model::dynamics::state::PHASE;
 
+/// The most cycle-sample levels one event records: a hundred gait cycles.
+const MAX_SAMPLES_PER_EVENT: i64 = 100 * crate::model::cycle::SAMPLES_PER_CYCLE;
+
 impl EelFmu {
     /// The parameters with the table `body.profile` names loaded (spec section
     /// 2 with issue 12's tabulated body); the message names what is wrong.
@@ -552,10 +555,21 @@ impl Model for EelFmu {
     }
 
     /// Records every cycle sample the phase has reached (one per event, unless
-    /// the solver stepped over several levels at once).
+    /// the solver stepped over several levels at once). A phase that an
+    /// importer moved further than [`MAX_SAMPLES_PER_EVENT`] levels is refused
+    /// before any is recorded: no solver steps over a hundred gait cycles, and
+    /// recording a sample per level of such a jump would not end.
     fn update_discrete_states(&mut self) -> Result<EventUpdate, Refusal> {
         let mut level = self.sample_level;
         let swimmer = self.initialised_mut()?;
+        let phase = swimmer.state()[PHASE];
+        let passed = sample_index(phase).saturating_sub(level);
+        if passed > MAX_SAMPLES_PER_EVENT {
+            return Err(Refusal::Error(format!(
+                "{} = {phase} refused: it passed {passed} cycle-sample levels since the last event, more than the {MAX_SAMPLES_PER_EVENT} of a hundred gait cycles",
+                state_name(PHASE)
+            )));
+        }
         while swimmer.sample_indicator(level) >= 0.0 {
             level += 1;
             swimmer.record_sample(level);
