@@ -20,7 +20,18 @@ const QUATERNION_NORMS: [f64; 7] = [0.0, 0.3, 0.49, 0.51, 1.9, 2.1, 1e3];
 
 /// Speeds (m/s) and rates (rad/s) from large to the largest a double holds
 /// squared and beyond: the loads grow with their squares and cubes.
-const MAGNITUDES: [f64; 9] = [1e3, 1e6, 1e10, 1e50, 1e100, 1e150, 1e155, 1e200, 1e300];
+const MAGNITUDES: [f64; 10] = [
+    1e3,
+    1e6,
+    1e10,
+    1e50,
+    1e100,
+    1e150,
+    1e155,
+    1e200,
+    1e300,
+    f64::MAX,
+];
 
 const EXTREMES: [f64; 4] = [1e300, -1e300, 1e10, -1e10];
 
@@ -62,8 +73,22 @@ pub fn degenerate_states(base: &[f64]) -> Vec<Degenerate> {
                 sign * m,
             ));
         }
-        cases.push(block(base, "head vx", state::VELOCITY, 1, m));
-        cases.push(block(base, "head wz", state::ANGULAR_VELOCITY + 2, 1, m));
+        for k in 0..3 {
+            cases.push(block(
+                base,
+                &format!("head v[{k}]"),
+                state::VELOCITY + k,
+                1,
+                m,
+            ));
+            cases.push(block(
+                base,
+                &format!("head w[{k}]"),
+                state::ANGULAR_VELOCITY + k,
+                1,
+                m,
+            ));
+        }
     }
     for value in EXTREMES {
         cases.push(block(base, "position", state::POSITION, 3, value));

@@ -80,6 +80,17 @@ fn largest_change(old: &State, y: &[f64]) -> Option<usize> {
         .max_by(|&a, &b| y[a].abs().total_cmp(&y[b].abs()))
 }
 
+/// Whether every output is a finite number (what the getters may answer OK with).
+fn all_finite(outputs: &Outputs) -> bool {
+    let finite = std::cell::Cell::new(true);
+    outputs.map(|v| {
+        if !v.is_finite() {
+            finite.set(false);
+        }
+    });
+    finite.get() && outputs.time.is_finite()
+}
+
 /// The outputs' parts that are constant between events: their values do not
 /// matter to a tangent (the branch of an unwrapped angle is a constant offset).
 fn constant_parts() -> Discrete {
@@ -233,7 +244,8 @@ impl Swimmer {
     /// New inputs and a new state vector at once, with one evaluation of the
     /// right-hand side (an importer that sets both before reading the
     /// derivatives pays for one). A state the dynamics cannot take (see
-    /// [`check_state`]) is refused; nothing changes on error.
+    /// [`check_state`]), or at which the derivative or an output is not
+    /// finite, is refused; nothing changes on error.
     pub fn set_inputs_and_state(
         &mut self,
         inputs: GaitInputs,
@@ -252,27 +264,32 @@ impl Swimmer {
         self.y.copy_from_slice(y);
         self.inputs = inputs;
         self.refresh();
-        if let Some(first) = self.derivative.iter().position(|d| !d.is_finite()) {
-            self.y = old_y;
-            self.inputs = old_inputs;
-            self.refresh();
-            let (index, reason) = match largest_change(&old_y, y) {
-                Some(index) => (
-                    index,
-                    "the dynamics are not finite there (of the elements changed, this is the largest)",
-                ),
-                None => (
-                    first,
-                    "the dynamics are not finite there with these inputs (the derivative of this state is not a number)",
-                ),
-            };
-            return Err(ModelError::UnusableState {
-                index,
-                value: y[index],
-                reason,
-            });
+        let non_finite_derivative = self.derivative.iter().position(|d| !d.is_finite());
+        if non_finite_derivative.is_none() && all_finite(&self.outputs) {
+            return Ok(());
         }
-        Ok(())
+        self.y = old_y;
+        self.inputs = old_inputs;
+        self.refresh();
+        let (index, reason) = match (largest_change(&old_y, y), non_finite_derivative) {
+            (Some(index), _) => (
+                index,
+                "the dynamics or the outputs are not finite there (of the elements changed, this is the largest)",
+            ),
+            (None, Some(first)) => (
+                first,
+                "the dynamics are not finite there with these inputs (the derivative of this state is not a number)",
+            ),
+            (None, None) => (
+                largest_change(&[0.0; state::LEN], y).unwrap_or(0),
+                "the outputs are not finite there with these inputs (this is the state's largest element)",
+            ),
+        };
+        Err(ModelError::UnusableState {
+            index,
+            value: y[index],
+            reason,
+        })
     }
 
     /// After an accepted step of the importer's solver: heading and roll are
