@@ -1,6 +1,8 @@
 //! Arbitrary FMI 2.0 call sequences on the exported C API of the eelswimmer
-//! rlib; the decoder and the invariants are shared with the test suite
-//! (`tests/robust_common/driver.rs`, replayed by `tests/robust_fuzz.rs`).
+//! rlib, in co-simulation and in model exchange with arbitrary state vectors
+//! (an input whose first byte is 3 modulo 4); the decoder and the invariants
+//! are shared with the test suite (`tests/robust_common/driver.rs`, replayed
+//! and run from seeds by `tests/robust_fuzz.rs`).
 #![no_main]
 
 #[path = "../../tests/robust_common/driver.rs"]

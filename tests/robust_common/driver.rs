@@ -8,6 +8,9 @@
 //! - every status is one of the standard's, and never fmi2Fatal (which this
 //!   FMU answers only after catching a panic, i.e. a bug) nor fmi2Pending;
 //! - after an fmi2OK or fmi2Warning step every Real output is finite;
+//! - no getter answers a non-finite value with fmi2OK: every Real read, and in
+//!   model exchange after every state vector the FMU accepts (an importer's
+//!   arbitrary one, see [`MeCall`]) every getter of the interface;
 //! - at the end every live instance, whatever it went through (fmi2Error
 //!   included), answers fmi2Reset with fmi2OK, initialises and steps again,
 //!   and is freed.
@@ -22,8 +25,10 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use arbitrary::{Arbitrary, Unstructured};
+use eelswimmer::fmu::exchange::{FIRST_DERIVATIVE, FIRST_STATE, STATES};
 use eelswimmer::fmu::fmi2_exports as fmi;
 use eelswimmer::fmu::variables::{self, Causality, VarType, Variable};
+use eelswimmer::model::dynamics::state;
 use fmi_importer::fmi2::{self as importer, fmi2Component, fmi2FMUstate, fmi2Status};
 
 /// Longest communication step the driver sends, s.
@@ -318,6 +323,75 @@ pub enum Op {
     },
 }
 
+/// One step of a model-exchange input: any operation, or a model-exchange call
+/// (a separate enum, so that the co-simulation inputs of the corpus decode to
+/// the operations they were found as).
+#[derive(Arbitrary, Clone, Debug)]
+pub enum Step {
+    Op(Op),
+    /// A model-exchange call with the arguments an importer's solver may pass.
+    Exchange {
+        which: Which,
+        call: MeCall,
+    },
+}
+
+/// A model-exchange call. The state vectors are the instance's own with some
+/// elements changed to anything at all: the FMU either refuses one or, having
+/// accepted it, answers every getter with finite values (or not OK).
+#[derive(Arbitrary, Clone, Debug)]
+pub enum MeCall {
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime(Value),
+    /// fmi2SetContinuousStates.
+    SetStates(Vec<Edit>),
+    /// fmi2SetReal on the state variables' value references.
+    SetStateVariables(Vec<Edit>),
+    /// A step of explicit Euler, as a solver takes it: derivatives, time,
+    /// states, step completion, and the event iteration if the indicator
+    /// changed sign.
+    EulerStep(StepSize),
+    /// Every getter, checked.
+    ReadAll,
+}
+
+/// One change to a state vector.
+#[derive(Arbitrary, Clone, Copy, Debug)]
+pub struct Edit {
+    /// The element, modulo the number of states.
+    pub index: u8,
+    pub value: StateValue,
+}
+
+#[derive(Arbitrary, Clone, Copy, Debug)]
+pub enum StateValue {
+    /// Any number (see [`Value`]).
+    Set(Value),
+    /// The element times 10^k.
+    Scale(i16),
+    /// The whole quaternion scaled to norm n / 1000.
+    QuaternionNorm(u16),
+}
+
+impl Edit {
+    fn apply(self, x: &mut [f64]) {
+        let i = usize::from(self.index) % x.len();
+        match self.value {
+            StateValue::Set(v) => x[i] = v.resolve(None),
+            StateValue::Scale(k) => x[i] *= 10f64.powi(i32::from(k)),
+            StateValue::QuaternionNorm(n) => {
+                let q = &mut x[state::ORIENTATION..state::ORIENTATION + 4];
+                let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
+                q.iter_mut()
+                    .for_each(|c| *c *= f64::from(n) / 1000.0 / norm);
+            }
+        }
+    }
+}
+
 /// Messages received by the logger (counted only: the content must be UTF-8).
 #[derive(Default)]
 pub struct LogCount(AtomicUsize);
@@ -403,6 +477,8 @@ struct Slot {
     stepped: f64,
     /// Instantiated for model exchange (fmi2DoStep is never legal on it).
     model_exchange: bool,
+    /// Model exchange: the time last set with fmi2SetTime.
+    time: f64,
 }
 
 /// The state of one run: instances, handles and blobs handed out.
@@ -534,6 +610,7 @@ impl Driver {
                 handles: Vec::new(),
                 stepped: 0.0,
                 model_exchange: fmu_type.code() == importer::FMI2_MODEL_EXCHANGE,
+                time: 0.0,
             });
         }
     }
@@ -615,6 +692,7 @@ impl Driver {
                     && let Some(slot) = self.slot_mut(which)
                 {
                     slot.stepped = 0.0;
+                    slot.time = 0.0;
                 }
             }
             Op::SetReal { values, .. } => {
@@ -724,6 +802,10 @@ impl Driver {
             }
         };
         check_status(s, "fmi2Get*");
+        if kind.is_multiple_of(4) && s == fmi2Status::fmi2OK {
+            // SAFETY: as above.
+            unsafe { assert_reals_finite(c, &vrs, "fmi2GetReal") };
+        }
     }
 
     /// # Safety
@@ -1091,12 +1173,405 @@ pub fn run_ops(ops: &[Op], budget: Budget) -> usize {
 }
 
 /// One fuzz input as the fuzz target and the corpus replay read it: the first
-/// byte picks whether the sequence starts from an initialised instance (even)
-/// or from nothing (odd); the rest are the operations.
+/// byte picks whether the sequence starts from an initialised co-simulation
+/// instance (even), from a model-exchange one in continuous-time mode (3 modulo
+/// 4) or from nothing (1 modulo 4); the rest are the operations.
 pub fn run_input(data: &[u8], budget: Budget) -> usize {
     match data.split_first() {
         Some((first, rest)) if first % 2 == 0 => run_initialised(rest, budget),
+        Some((first, rest)) if first % 4 == 3 => run_model_exchange(rest, budget),
         Some((_, rest)) => run(rest, budget),
         None => 0,
     }
+}
+
+/// Reads `vrs` as Reals and, if the FMU says OK, asserts every value is finite.
+///
+/// # Safety
+/// `c` is NULL or a live instance.
+unsafe fn assert_reals_finite(c: fmi2Component, vrs: &[u32], what: &str) {
+    let mut values = vec![f64::NAN; vrs.len()];
+    // SAFETY: arrays of vrs.len() elements.
+    let s = unsafe { fmi::fmi2GetReal(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+    assert_ok_means_finite(check_status(s, what), &values, what);
+}
+
+fn assert_ok_means_finite(status: fmi2Status, values: &[f64], what: &str) {
+    if status != fmi2Status::fmi2OK {
+        return;
+    }
+    if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        panic!("{what} answered fmi2OK with element {i} = {v}");
+    }
+}
+
+fn references(var_type: VarType, causality: Option<Causality>) -> Vec<u32> {
+    variables::variables()
+        .iter()
+        .filter(|v| v.var_type == var_type && causality.is_none_or(|c| v.causality == c))
+        .map(|v| v.value_reference)
+        .collect()
+}
+
+fn state_references() -> Vec<u32> {
+    (0..STATES as u32).map(|i| FIRST_STATE + i).collect()
+}
+
+type VectorGetter = unsafe extern "C" fn(fmi2Component, *mut f64, usize) -> fmi2Status;
+
+/// # Safety
+/// `c` is NULL or a live instance.
+unsafe fn read_vector(
+    c: fmi2Component,
+    get: VectorGetter,
+    n: usize,
+    what: &str,
+) -> Option<Vec<f64>> {
+    let mut v = vec![f64::NAN; n];
+    // SAFETY: an array of n elements.
+    let s = check_status(unsafe { get(c, v.as_mut_ptr(), n) }, what);
+    assert_ok_means_finite(s, &v, what);
+    (s == fmi2Status::fmi2OK).then_some(v)
+}
+
+/// Every getter of the interface once (every Real, Integer and Boolean, the
+/// four state-vector getters, a dense directional derivative, an FMU state
+/// and its serialisation): none answers a non-finite value with fmi2OK.
+///
+/// # Safety
+/// `c` is NULL or a live instance.
+pub unsafe fn assert_every_getter_finite(c: fmi2Component) {
+    // SAFETY (every block below): `c` per the contract; arrays of the lengths passed.
+    unsafe {
+        assert_reals_finite(c, &references(VarType::Real, None), "fmi2GetReal");
+        let ints = references(VarType::Integer, None);
+        let mut out = vec![0 as c_int; ints.len()];
+        check_status(
+            fmi::fmi2GetInteger(c, ints.as_ptr(), ints.len(), out.as_mut_ptr()),
+            "fmi2GetInteger",
+        );
+        let bools = references(VarType::Boolean, None);
+        let mut out = vec![0 as c_int; bools.len()];
+        check_status(
+            fmi::fmi2GetBoolean(c, bools.as_ptr(), bools.len(), out.as_mut_ptr()),
+            "fmi2GetBoolean",
+        );
+        read_vector(c, fmi::fmi2GetDerivatives, STATES, "fmi2GetDerivatives");
+        read_vector(c, fmi::fmi2GetEventIndicators, 1, "fmi2GetEventIndicators");
+        read_vector(
+            c,
+            fmi::fmi2GetContinuousStates,
+            STATES,
+            "fmi2GetContinuousStates",
+        );
+        read_vector(
+            c,
+            fmi::fmi2GetNominalsOfContinuousStates,
+            STATES,
+            "fmi2GetNominalsOfContinuousStates",
+        );
+        let mut unknowns: Vec<u32> = (0..STATES as u32).map(|i| FIRST_DERIVATIVE + i).collect();
+        unknowns.extend(references(VarType::Real, Some(Causality::Output)));
+        let mut knowns = state_references();
+        knowns.extend(references(VarType::Real, Some(Causality::Input)));
+        let seed = vec![1.0; knowns.len()];
+        let mut sensitivity = vec![f64::NAN; unknowns.len()];
+        let s = check_status(
+            fmi::fmi2GetDirectionalDerivative(
+                c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                knowns.as_ptr(),
+                knowns.len(),
+                seed.as_ptr(),
+                sensitivity.as_mut_ptr(),
+            ),
+            "fmi2GetDirectionalDerivative",
+        );
+        assert_ok_means_finite(s, &sensitivity, "fmi2GetDirectionalDerivative");
+        let mut fmu_state: fmi2FMUstate = std::ptr::null_mut();
+        let s = check_status(fmi::fmi2GetFMUstate(c, &mut fmu_state), "fmi2GetFMUstate");
+        if s == fmi2Status::fmi2OK {
+            let mut size = 0usize;
+            let s = check_status(
+                fmi::fmi2SerializedFMUstateSize(c, fmu_state, &mut size),
+                "fmi2SerializedFMUstateSize",
+            );
+            if s == fmi2Status::fmi2OK {
+                let mut bytes = vec![0 as c_char; size];
+                check_status(
+                    fmi::fmi2SerializeFMUstate(c, fmu_state, bytes.as_mut_ptr(), size),
+                    "fmi2SerializeFMUstate",
+                );
+            }
+            check_status(fmi::fmi2FreeFMUstate(c, &mut fmu_state), "fmi2FreeFMUstate");
+        }
+    }
+}
+
+/// What the state-vector setters did over a run (for the tests' own checks).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct StateSets {
+    pub accepted: usize,
+    pub refused: usize,
+}
+
+thread_local! {
+    static STATE_SETS: std::cell::Cell<StateSets> = const {
+        std::cell::Cell::new(StateSets { accepted: 0, refused: 0 })
+    };
+}
+
+/// The state vectors accepted and refused so far on this thread (a test's own).
+pub fn state_sets() -> StateSets {
+    STATE_SETS.get()
+}
+
+fn count_state_set(s: fmi2Status) {
+    let mut sets = STATE_SETS.get();
+    if s == fmi2Status::fmi2OK {
+        sets.accepted += 1;
+    } else {
+        sets.refused += 1;
+    }
+    STATE_SETS.set(sets);
+}
+
+impl Driver {
+    /// Runs one step of a model-exchange input; invariants are asserted inside.
+    pub fn apply_step(&mut self, step: &Step) {
+        match step {
+            Step::Op(op) => self.apply(op),
+            Step::Exchange { which, call } => {
+                let c = self.component(*which).unwrap_or(std::ptr::null_mut());
+                // SAFETY: `c` is a live instance of this driver or NULL, which
+                // every function must refuse.
+                unsafe { self.exchange(c, *which, call) }
+            }
+        }
+    }
+
+    /// # Safety
+    /// As [`Driver::call`].
+    unsafe fn exchange(&mut self, c: fmi2Component, which: Which, call: &MeCall) {
+        // SAFETY (every block below): as the function's contract; arrays of the
+        // lengths passed, writable out-parameters.
+        match call {
+            MeCall::EnterEventMode => {
+                check_status(unsafe { fmi::fmi2EnterEventMode(c) }, "fmi2EnterEventMode");
+            }
+            MeCall::NewDiscreteStates => {
+                let mut info = importer::fmi2EventInfo::default();
+                check_status(
+                    unsafe { fmi::fmi2NewDiscreteStates(c, &mut info) },
+                    "fmi2NewDiscreteStates",
+                );
+            }
+            MeCall::EnterContinuousTimeMode => {
+                check_status(
+                    unsafe { fmi::fmi2EnterContinuousTimeMode(c) },
+                    "fmi2EnterContinuousTimeMode",
+                );
+            }
+            MeCall::CompletedIntegratorStep => {
+                let (mut enter, mut terminate) = (0, 0);
+                check_status(
+                    unsafe { fmi::fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate) },
+                    "fmi2CompletedIntegratorStep",
+                );
+            }
+            MeCall::SetTime(t) => {
+                let t = t.resolve(None);
+                let s = check_status(unsafe { fmi::fmi2SetTime(c, t) }, "fmi2SetTime");
+                if s == fmi2Status::fmi2OK
+                    && let Some(slot) = self.slot_mut(which)
+                {
+                    slot.time = t;
+                }
+            }
+            MeCall::SetStates(edits) => unsafe { self.set_states(c, edits, false) },
+            MeCall::SetStateVariables(edits) => unsafe { self.set_states(c, edits, true) },
+            MeCall::EulerStep(step) => unsafe { self.euler_step(c, which, *step) },
+            MeCall::ReadAll => unsafe { assert_every_getter_finite(c) },
+        }
+    }
+
+    /// The instance's states with `edits` applied, set by vector or by the
+    /// state variables; after an acceptance every getter is checked.
+    ///
+    /// # Safety
+    /// As [`Driver::call`].
+    unsafe fn set_states(&mut self, c: fmi2Component, edits: &[Edit], by_variables: bool) {
+        // SAFETY: as the contract.
+        let Some(mut x) = (unsafe {
+            read_vector(
+                c,
+                fmi::fmi2GetContinuousStates,
+                STATES,
+                "fmi2GetContinuousStates",
+            )
+        }) else {
+            return;
+        };
+        for edit in edits.iter().take(16) {
+            edit.apply(&mut x);
+        }
+        // SAFETY: arrays of STATES elements.
+        let s = unsafe { set_state_vector(c, &x, by_variables) };
+        count_state_set(s);
+        if s == fmi2Status::fmi2OK {
+            // SAFETY: as the contract.
+            unsafe { assert_every_getter_finite(c) };
+        }
+    }
+
+    /// # Safety
+    /// As [`Driver::call`].
+    unsafe fn euler_step(&mut self, c: fmi2Component, which: Which, step: StepSize) {
+        let h = step.resolve();
+        let (time, stepped) = self.slots[index(which)]
+            .as_ref()
+            .map_or((0.0, 0.0), |s| (s.time, s.stepped));
+        if self.steps >= self.budget.max_steps
+            || !(h > 0.0 && h <= MAX_STEP)
+            || stepped + h > self.budget.max_sim_time
+        {
+            return;
+        }
+        self.steps += 1;
+        // SAFETY (every block below): as the contract; arrays of the lengths passed.
+        unsafe {
+            let (Some(x), Some(dx), Some(z)) = (
+                read_vector(
+                    c,
+                    fmi::fmi2GetContinuousStates,
+                    STATES,
+                    "fmi2GetContinuousStates",
+                ),
+                read_vector(c, fmi::fmi2GetDerivatives, STATES, "fmi2GetDerivatives"),
+                read_vector(c, fmi::fmi2GetEventIndicators, 1, "fmi2GetEventIndicators"),
+            ) else {
+                return;
+            };
+            if check_status(fmi::fmi2SetTime(c, time + h), "fmi2SetTime") != fmi2Status::fmi2OK {
+                return;
+            }
+            let next: Vec<f64> = x.iter().zip(&dx).map(|(x, d)| x + h * d).collect();
+            let s = set_state_vector(c, &next, false);
+            count_state_set(s);
+            if let Some(slot) = self.slot_mut(which) {
+                slot.time = time + h;
+            }
+            if s != fmi2Status::fmi2OK {
+                return;
+            }
+            let (mut enter, mut terminate) = (0, 0);
+            let s = check_status(
+                fmi::fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate),
+                "fmi2CompletedIntegratorStep",
+            );
+            if s != fmi2Status::fmi2OK {
+                return;
+            }
+            self.good_steps += 1;
+            if let Some(slot) = self.slot_mut(which) {
+                slot.stepped += h;
+            }
+            let z_now = read_vector(c, fmi::fmi2GetEventIndicators, 1, "fmi2GetEventIndicators");
+            if z_now.is_some_and(|z_now| (z[0] < 0.0) != (z_now[0] < 0.0)) {
+                check_status(fmi::fmi2EnterEventMode(c), "fmi2EnterEventMode");
+                let mut info = importer::fmi2EventInfo::default();
+                check_status(
+                    fmi::fmi2NewDiscreteStates(c, &mut info),
+                    "fmi2NewDiscreteStates",
+                );
+                check_status(
+                    fmi::fmi2EnterContinuousTimeMode(c),
+                    "fmi2EnterContinuousTimeMode",
+                );
+            }
+        }
+    }
+}
+
+/// # Safety
+/// `c` is NULL or a live instance; `x` has [`STATES`] elements.
+unsafe fn set_state_vector(c: fmi2Component, x: &[f64], by_variables: bool) -> fmi2Status {
+    let what = if by_variables {
+        "fmi2SetReal (states)"
+    } else {
+        "fmi2SetContinuousStates"
+    };
+    // SAFETY: arrays of x.len() elements.
+    let s = unsafe {
+        if by_variables {
+            let vrs = state_references();
+            fmi::fmi2SetReal(c, vrs.as_ptr(), vrs.len(), x.as_ptr())
+        } else {
+            fmi::fmi2SetContinuousStates(c, x.as_ptr(), x.len())
+        }
+    };
+    check_status(s, what)
+}
+
+/// Instantiates the first instance for model exchange, initialises it at t = 0
+/// and takes it to continuous-time mode, as a solver starts.
+pub fn model_exchange_prologue() -> [Step; 6] {
+    let me = |call| Step::Exchange {
+        which: Which::First,
+        call,
+    };
+    [
+        Step::Op(Op::Instantiate {
+            which: Which::First,
+            guid: Guid::Right,
+            fmu_type: FmuType::ModelExchange,
+            logging_on: false,
+            with_logger: true,
+        }),
+        Step::Op(Op::Setup {
+            which: Which::First,
+            tolerance: None,
+            start: Value::Zero,
+            stop: None,
+        }),
+        Step::Op(Op::EnterInit(Which::First)),
+        Step::Op(Op::ExitInit(Which::First)),
+        me(MeCall::NewDiscreteStates),
+        me(MeCall::EnterContinuousTimeMode),
+    ]
+}
+
+/// Decodes `data` into model-exchange steps (within the budget).
+pub fn decode_steps(data: &[u8], budget: Budget) -> Vec<Step> {
+    let mut u = Unstructured::new(data);
+    let mut steps = Vec::new();
+    while !u.is_empty() && steps.len() < budget.max_ops {
+        match Step::arbitrary(&mut u) {
+            Ok(step) => steps.push(step),
+            Err(_) => break,
+        }
+    }
+    steps
+}
+
+/// Runs model-exchange steps, then resets and frees every instance; panics on
+/// a broken invariant. Returns the number of good steps (co-simulation steps
+/// and Euler steps).
+pub fn run_steps(steps: &[Step], budget: Budget) -> usize {
+    let mut driver = Driver::new(budget);
+    for step in steps {
+        driver.apply_step(step);
+    }
+    driver.finish();
+    driver.good_steps
+}
+
+/// Starting with the first instance in model exchange's continuous-time mode,
+/// the steps decoded from `data`, so that random bytes reach the state-vector
+/// setters and the getters after them.
+pub fn run_model_exchange(data: &[u8], budget: Budget) -> usize {
+    let mut steps = model_exchange_prologue().to_vec();
+    steps.extend(decode_steps(data, budget));
+    run_steps(&steps, budget)
 }
