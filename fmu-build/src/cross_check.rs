@@ -1,6 +1,7 @@
 //! The FMU as an exporter's entry of the FMI cross-check
-//! (`fmus/2.0/cs/linux64/<tool>/<version>/<model>/`, as fmpy's
-//! `fmpy.cross_check.validate_vendor_repo` walks it): the FMU, its stimuli
+//! (`fmus/2.0/cs/linux64/<tool>/<version>/<model>/` for the FMI 2.0 archive,
+//! `fmus/3.0/cs/x86_64-linux/...` for the FMI 3.0 one, as fmpy's
+//! `fmpy.cross_check.validate_vendor_repo` walks them): the FMU, its stimuli
 //! `<model>_in.csv` and reference results `<model>_ref.csv`, taken from the FMU's own
 //! FMI-LS-REF folder, the experiment options `<model>_ref.opt` and a ReadMe.txt.
 use std::path::{Path, PathBuf};
@@ -15,12 +16,30 @@ use crate::evidence;
 pub const TOOL: &str = "EelSwimmer-fmu-build";
 pub const TOOL_VERSION: &str = env!("CARGO_PKG_VERSION");
 
-/// Where under `root` the model's folder goes.
-pub fn model_dir(root: &Path) -> PathBuf {
+/// Which archive a folder is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Version {
+    Fmi2,
+    Fmi3,
+}
+
+impl Version {
+    /// The FMI version and the platform as the cross-check's paths name them.
+    fn folders(self) -> (&'static str, &'static str) {
+        match self {
+            Version::Fmi2 => ("2.0", "linux64"),
+            Version::Fmi3 => ("3.0", "x86_64-linux"),
+        }
+    }
+}
+
+/// Where under `root` the model's folder for `version` goes.
+pub fn model_dir(root: &Path, version: Version) -> PathBuf {
+    let (fmi, platform) = version.folders();
     root.join("fmus")
-        .join("2.0")
+        .join(fmi)
         .join("cs")
-        .join("linux64")
+        .join(platform)
         .join(TOOL)
         .join(TOOL_VERSION)
         .join(MODEL_NAME)
@@ -39,10 +58,11 @@ pub fn ref_opt(e: &evidence::Experiment) -> String {
     )
 }
 
-fn readme(e: &evidence::Experiment) -> String {
+fn readme(e: &evidence::Experiment, version: Version) -> String {
+    let (fmi, platform) = version.folders();
     format!(
         "{MODEL_NAME}: a self-propelled eel-like swimmer (Lighthill's elongated-body theory\n\
-         with viscous corrections), FMI 2.0 co-simulation, linux64.\n\
+         with viscous corrections), FMI {fmi} co-simulation, {platform}.\n\
          \n\
          Experiment: the FMU's DefaultExperiment, {start} s to {stop} s, communication step\n\
          {step} s, default parameters, inputs held at their start values ({model}_in.csv).\n\
@@ -56,9 +76,10 @@ fn readme(e: &evidence::Experiment) -> String {
     )
 }
 
-/// Writes the model's folder under `root` for the packaged `fmu`; returns the folder.
-pub fn write(root: &Path, fmu: &[u8]) -> Result<PathBuf, String> {
-    let dir = model_dir(root);
+/// Writes the model's folder under `root` for the packaged `fmu` of `version`;
+/// returns the folder.
+pub fn write(root: &Path, fmu: &[u8], version: Version) -> Result<PathBuf, String> {
+    let dir = model_dir(root, version);
     if dir.exists() {
         std::fs::remove_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
@@ -76,7 +97,7 @@ pub fn write(root: &Path, fmu: &[u8]) -> Result<PathBuf, String> {
             from_fmu(evidence::REFERENCES)?,
         ),
         (format!("{MODEL_NAME}_ref.opt"), ref_opt(&e).into_bytes()),
-        ("ReadMe.txt".to_owned(), readme(&e).into_bytes()),
+        ("ReadMe.txt".to_owned(), readme(&e, version).into_bytes()),
     ];
     for (name, bytes) in files {
         let path = dir.join(name);

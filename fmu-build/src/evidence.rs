@@ -17,7 +17,8 @@ use quick_xml::events::{BytesDecl, Event};
 use quick_xml::{Writer, XmlVersion};
 
 use crate::archive::read_entry;
-use crate::runner::{LoadedFmu, Recording, record};
+use crate::runner::{LoadedFmu, Recorder, Recording};
+use crate::runner3::LoadedFmu3;
 
 /// The folder of FMI-LS-REF in the archive.
 pub const LS_REF_DIR: &str = "extra/org.fmi-standard.fmi-ls-ref";
@@ -135,23 +136,43 @@ impl Series {
         Some(self.rows.iter().map(|r| r[j]).collect())
     }
 
-    /// CSV text: quoted names, values in their shortest exact decimal form.
+    /// CSV text: quoted names, values in their shortest exact decimal form, one
+    /// column per scalar (the FMI 2.0 archive's convention).
     pub fn to_csv(&self) -> String {
-        let mut w = csv::WriterBuilder::new()
-            .quote_style(csv::QuoteStyle::NonNumeric)
-            .terminator(csv::Terminator::Any(b'\n'))
-            .from_writer(Vec::new());
-        let header = std::iter::once("time").chain(self.names.iter().map(String::as_str));
-        w.write_record(header).expect("writing to memory");
-        for row in &self.rows {
-            w.write_record(row.iter().map(|&x| format_real(x)))
-                .expect("writing to memory");
-        }
-        String::from_utf8(w.into_inner().expect("writing to memory")).expect("CSV is UTF-8")
+        self.to_csv_as(Columns::Scalars)
     }
 
-    /// Reads CSV text written by [`Series::to_csv`] or by another tool in the
-    /// cross-check convention.
+    /// CSV text with the columns laid out as `columns` says.
+    pub fn to_csv_as(&self, columns: Columns) -> String {
+        let groups = match columns {
+            Columns::Scalars => self.names.iter().map(|n| (n.clone(), 1)).collect(),
+            Columns::Arrays => array_columns(&self.names),
+        };
+        let quoted = |name: &str| format!("\"{name}\"");
+        let header: Vec<String> = std::iter::once(quoted("time"))
+            .chain(groups.iter().map(|(name, _)| quoted(name)))
+            .collect();
+        let mut text = header.join(",") + "\n";
+        for row in &self.rows {
+            let mut fields = vec![format_real(row[0])];
+            let mut at = 1;
+            for (_, width) in &groups {
+                let cell: Vec<String> = row[at..at + width]
+                    .iter()
+                    .map(|&x| format_real(x))
+                    .collect();
+                fields.push(cell.join(" "));
+                at += width;
+            }
+            text += &(fields.join(",") + "\n");
+        }
+        text
+    }
+
+    /// Reads CSV text written by [`Series::to_csv_as`] or by another tool in the
+    /// cross-check convention; a cell of several values separated by spaces (an
+    /// array variable, as fmpy writes one) becomes the columns `name[1]`,
+    /// `name[2]`, ... of its elements.
     pub fn from_csv(text: &str) -> Result<Series, String> {
         let mut r = csv::ReaderBuilder::new()
             .trim(csv::Trim::All)
@@ -163,21 +184,80 @@ impl Series {
                 header.get(0).unwrap_or("")
             ));
         }
-        let names = header.iter().skip(1).map(str::to_owned).collect();
+        let mut widths: Option<Vec<usize>> = None;
         let mut rows = Vec::new();
         for (i, record) in r.records().enumerate() {
             let record = record.map_err(|e| format!("CSV row {}: {e}", i + 1))?;
-            let row = record
+            let cells = record
                 .iter()
                 .map(|f| {
-                    f.parse::<f64>()
-                        .map_err(|e| format!("CSV row {}: {f:?}: {e}", i + 1))
+                    f.split_whitespace()
+                        .map(|v| {
+                            v.parse::<f64>()
+                                .map_err(|e| format!("CSV row {}: {f:?}: {e}", i + 1))
+                        })
+                        .collect::<Result<Vec<f64>, String>>()
                 })
-                .collect::<Result<Vec<f64>, String>>()?;
-            rows.push(row);
+                .collect::<Result<Vec<Vec<f64>>, String>>()?;
+            let row_widths: Vec<usize> = cells.iter().map(Vec::len).collect();
+            if *widths.get_or_insert_with(|| row_widths.clone()) != row_widths {
+                return Err(format!(
+                    "CSV row {}: the cells hold {row_widths:?} values, the first row's {:?}",
+                    i + 1,
+                    widths.unwrap_or_default()
+                ));
+            }
+            rows.push(cells.concat());
         }
+        let widths = widths.unwrap_or_else(|| vec![1; header.len()]);
+        let names = header
+            .iter()
+            .zip(&widths)
+            .skip(1)
+            .flat_map(|(name, &width)| match width {
+                1 => vec![name.to_owned()],
+                n => (1..=n).map(|k| format!("{name}[{k}]")).collect(),
+            })
+            .collect();
         Ok(Series { names, rows })
     }
+}
+
+/// How a CSV lays out the elements of the FMU's array variables.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Columns {
+    /// One column per element, `name[k]`: the FMI 2.0 archive, whose model
+    /// description declares the elements as scalars.
+    Scalars,
+    /// One column per array, its elements separated by spaces in each cell:
+    /// the FMI 3.0 archive, whose model description declares the arrays
+    /// (the layout fmpy reads and writes for an FMI 3 array).
+    Arrays,
+}
+
+/// The columns of `names` with each run of an array's elements, in order,
+/// gathered under the array's name: (column name, values in it).
+fn array_columns(names: &[String]) -> Vec<(String, usize)> {
+    let mut columns = Vec::new();
+    let mut i = 0;
+    while i < names.len() {
+        let array = eelswimmer::fmu::arrays::arrays().iter().find(|a| {
+            let elements = a.elements.iter().map(|v| v.name);
+            names.len() >= i + a.elements.len()
+                && elements.eq(names[i..i + a.elements.len()].iter().map(String::as_str))
+        });
+        match array {
+            Some(a) => {
+                columns.push((a.name.to_owned(), a.elements.len()));
+                i += a.elements.len();
+            }
+            None => {
+                columns.push((names[i].clone(), 1));
+                i += 1;
+            }
+        }
+    }
+    columns
 }
 
 /// The stimuli of the default experiment: every input at its start value, at the
@@ -198,7 +278,7 @@ pub fn default_stimuli(e: &Experiment) -> Series {
 /// Runs experiment `e` on `fmu` with `stimuli` and records `outputs` at the start
 /// and after every `every`-th step.
 pub fn run(
-    fmu: &LoadedFmu,
+    fmu: &dyn Recorder,
     e: &Experiment,
     stimuli: &Series,
     outputs: &[&'static Variable],
@@ -210,17 +290,14 @@ pub fn run(
         .map(|n| input_value_reference(n))
         .collect::<Result<Vec<u32>, String>>()?;
     let inputs = |t: f64| vrs.iter().copied().zip(stimuli.values_at(t)).collect();
-    let rows = record(
-        fmu,
-        &Recording {
-            start: e.start_time,
-            stop: e.stop_time,
-            step: e.step_size,
-            inputs: &inputs,
-            outputs,
-            every,
-        },
-    )?;
+    let rows = fmu.record(&Recording {
+        start: e.start_time,
+        stop: e.stop_time,
+        step: e.step_size,
+        inputs: &inputs,
+        outputs,
+        every,
+    })?;
     Ok(Series {
         names: outputs.iter().map(|v| v.name.to_owned()).collect(),
         rows,
@@ -247,7 +324,7 @@ fn output_variable(name: &str) -> Result<&'static Variable, String> {
 /// reference instants are kept: the communication points are computed the same way
 /// as when the references were made, so their times match exactly.
 pub fn rerun(
-    fmu: &LoadedFmu,
+    fmu: &dyn Recorder,
     e: &Experiment,
     stimuli: &Series,
     references: &Series,
@@ -275,15 +352,36 @@ pub fn rerun(
     })
 }
 
-/// The files of the layered standard for an FMU whose bytes (without them) are
-/// `fmu`: the FMU is loaded and runs the default experiment. Archive paths and
-/// contents, sorted by path.
+/// The files of the layered standard for an FMI 2.0 FMU whose bytes (without
+/// them) are `fmu`: the FMU is loaded and runs the default experiment. Archive
+/// paths and contents, sorted by path.
 pub fn entries(fmu: &[u8]) -> Result<Vec<(String, Vec<u8>)>, String> {
+    entries_recorded_by(
+        &LoadedFmu::open(fmu)?,
+        documentation("binaries/linux64", "fmi2SetupExperiment"),
+        Columns::Scalars,
+    )
+}
+
+/// As [`entries`], for an FMI 3.0 FMU: recorded through FMI 3.0 by the library
+/// that archive ships, its arrays one column each ([`Columns::Arrays`]).
+pub fn entries3(fmu: &[u8]) -> Result<Vec<(String, Vec<u8>)>, String> {
+    entries_recorded_by(
+        &LoadedFmu3::open(fmu)?,
+        documentation("binaries/x86_64-linux", "fmi3EnterInitializationMode"),
+        Columns::Arrays,
+    )
+}
+
+fn entries_recorded_by(
+    loaded: &dyn Recorder,
+    documentation: String,
+    columns: Columns,
+) -> Result<Vec<(String, Vec<u8>)>, String> {
     let e = default_experiment();
     let stimuli = default_stimuli(&e);
-    let loaded = LoadedFmu::open(fmu)?;
     let references = run(
-        &loaded,
+        loaded,
         &e,
         &stimuli,
         &reference_variables(),
@@ -292,9 +390,12 @@ pub fn entries(fmu: &[u8]) -> Result<Vec<(String, Vec<u8>)>, String> {
     let mut files = vec![
         (entry(MANIFEST), manifest_xml().into_bytes()),
         (entry(EXPERIMENTS), experiments_xml(&[e]).into_bytes()),
-        (entry(STIMULI), stimuli.to_csv().into_bytes()),
-        (entry(REFERENCES), references.to_csv().into_bytes()),
-        (DOC_ENTRY.to_owned(), documentation().into_bytes()),
+        (entry(STIMULI), stimuli.to_csv_as(columns).into_bytes()),
+        (
+            entry(REFERENCES),
+            references.to_csv_as(columns).into_bytes(),
+        ),
+        (DOC_ENTRY.to_owned(), documentation.into_bytes()),
     ];
     files.sort();
     Ok(files)
@@ -425,7 +526,9 @@ fn xml_document(body: impl FnOnce(&mut Writer<Vec<u8>>) -> std::io::Result<()>) 
     xml
 }
 
-fn documentation() -> String {
+/// documentation/fmi-ls-ref.txt of an archive whose host library is under
+/// `binaries` and whose importers pass a tolerance to `setup`.
+fn documentation(binaries: &str, setup: &str) -> String {
     let e = default_experiment();
     format!(
         "Reference results of EelSwimmer.fmu (FMI-LS-REF {LS_REF_VERSION})\n\
@@ -436,7 +539,7 @@ fn documentation() -> String {
          at its start value ({STIMULI}).\n\
          \n\
          {REFERENCES} holds every output of the FMU every {every} communication steps,\n\
-         recorded from this very FMU (binaries/linux64) when it was packaged. Columns are\n\
+         recorded from this very FMU ({binaries}) when it was packaged. Columns are\n\
          the FMI variable names, the first is time; values are in the variables' units.\n\
          \n\
          The FMU is deterministic: on linux64 a rerun whose communication points are\n\
@@ -446,7 +549,7 @@ fn documentation() -> String {
          platform's binary or another master may differ by more rounding: choose the\n\
          tolerance to suit; the FMI cross-check's band is 10 % of the range.\n\
          The tolerance attribute of the experiment is the integrator's own\n\
-         (solver.rel_tol); the FMU ignores the tolerance passed to fmi2SetupExperiment.\n",
+         (solver.rel_tol); the FMU ignores the tolerance passed to {setup}.\n",
         name = e.name,
         start = e.start_time,
         stop = e.stop_time,

@@ -3,7 +3,9 @@
 //! versions' symbols, named `fmi2...` and `fmi3...`), under FMI 3's platform
 //! folders ([`Platform::fmi3_folders`]), with the FMI 3.0
 //! modelDescription.xml, the same documentation with the platforms under
-//! their FMI 3 names, and the icon as `terminalsAndIcons/icon.png`. Written
+//! their FMI 3 names, the icon as `terminalsAndIcons/icon.png`, the shipped
+//! profiles, and the reference results of FMI-LS-REF recorded through FMI 3.0
+//! from this archive's library ([`crate::evidence::entries3`]). Written
 //! like the FMI 2 archive (fixed entry order, zip-epoch timestamps, fixed
 //! modes), so the same inputs give the same bytes.
 use std::io::{Cursor, Write};
@@ -61,6 +63,15 @@ pub fn fmu3_bytes(libraries: &[Library]) -> Result<Vec<u8>, String> {
     let profiles = crate::profiles::entries()?;
     contents.extend(
         profiles
+            .iter()
+            .map(|(n, b)| (n.as_str(), b.as_slice(), 0o644)),
+    );
+    // The reference results, recorded by running this archive's own library
+    // through FMI 3.0 (packaged without them first: same library, same results).
+    let without_evidence = package(&contents).map_err(|e| format!("zip: {e}"))?;
+    let evidence = crate::evidence::entries3(&without_evidence)?;
+    contents.extend(
+        evidence
             .iter()
             .map(|(n, b)| (n.as_str(), b.as_slice(), 0o644)),
     );

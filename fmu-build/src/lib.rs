@@ -3,7 +3,8 @@
 //! - [`cdylib`]: `cargo build --release -p eelswimmer --lib`.
 //! - [`archive`]: the reproducible zip.
 //! - [`docs`]: documentation/index.html from the variable table.
-//! - [`runner`]: loads a packaged FMU and drives it through the C API.
+//! - [`runner`], [`runner3`]: load a packaged FMU and drive it through the
+//!   FMI 2.0 or the FMI 3.0 C API.
 //! - [`fmi3`]: the FMI 3.0 archive beside it (`fmi3/EelSwimmer.fmu`), same libraries.
 //! - [`icon`], [`evidence`]: model.png and the reference results inside the FMU;
 //!   [`osp`], [`cross_check`]: the OSP model description and the cross-check folder
@@ -20,6 +21,7 @@ pub mod icon;
 pub mod osp;
 pub mod profiles;
 pub mod runner;
+pub mod runner3;
 pub mod targets;
 
 use std::path::{Path, PathBuf};

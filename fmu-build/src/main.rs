@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use clap::Parser;
 use eelswimmer::fmu::variables::DEFAULT_EXPERIMENT;
+use fmu_build::cross_check::Version;
 use fmu_build::runner::{LoadedFmu, Summary, run_experiment};
 use fmu_build::targets::{GLIBC_BASELINE, Linkage, Selection};
 
@@ -52,9 +53,13 @@ fn run(args: Args) -> Result<(), String> {
         built.join(", "),
         clock.elapsed().as_secs_f64()
     );
-    println!("packaged {}", fmu_build::fmi3::path_beside(&out).display());
-    let cross_check = fmu_build::cross_check::write(&cross_check_root(), &fmu)?;
-    println!("cross-check folder {}", cross_check.display());
+    let fmu3_path = fmu_build::fmi3::path_beside(&out);
+    println!("packaged {}", fmu3_path.display());
+    let fmu3 = std::fs::read(&fmu3_path).map_err(|e| format!("{}: {e}", fmu3_path.display()))?;
+    for (bytes, version) in [(&fmu, Version::Fmi2), (&fmu3, Version::Fmi3)] {
+        let cross_check = fmu_build::cross_check::write(&cross_check_root(), bytes, version)?;
+        println!("cross-check folder {}", cross_check.display());
+    }
     announce_skipped(&selection);
     if args.no_run {
         return Ok(());
@@ -66,7 +71,7 @@ fn run(args: Args) -> Result<(), String> {
     Ok(())
 }
 
-/// target/cross-check (fmus/2.0/cs/linux64/... below it).
+/// target/cross-check (fmus/2.0/cs/linux64/... and fmus/3.0/cs/x86_64-linux/... below it).
 fn cross_check_root() -> PathBuf {
     fmu_build::cdylib::target_dir().join("cross-check")
 }

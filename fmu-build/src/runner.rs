@@ -32,10 +32,14 @@ extern "C" fn print_log(
 }
 
 /// A temporary directory removed on drop.
-struct TempDir(PathBuf);
+pub(crate) struct TempDir(PathBuf);
 
 impl TempDir {
-    fn new() -> std::io::Result<Self> {
+    pub(crate) fn path(&self) -> &Path {
+        &self.0
+    }
+
+    pub(crate) fn new() -> std::io::Result<Self> {
         static COUNTER: AtomicU32 = AtomicU32::new(0);
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let dir = std::env::temp_dir().join(format!("eelswimmer-fmu-{}-{n}", std::process::id()));
@@ -176,6 +180,18 @@ pub struct Recording<'a> {
 /// Runs a [`Recording`]: rows of time then the outputs, in the order given.
 pub fn record(fmu: &LoadedFmu, plan: &Recording) -> Result<Vec<Vec<f64>>, String> {
     with_instance(fmu, |api, c| drive_recording(api, c, plan))
+}
+
+/// A loaded FMU that runs a [`Recording`]: through FMI 2.0 ([`LoadedFmu`]) or
+/// FMI 3.0 ([`crate::runner3::LoadedFmu3`]).
+pub trait Recorder {
+    fn record(&self, plan: &Recording) -> Result<Vec<Vec<f64>>, String>;
+}
+
+impl Recorder for LoadedFmu {
+    fn record(&self, plan: &Recording) -> Result<Vec<Vec<f64>>, String> {
+        record(self, plan)
+    }
 }
 
 fn drive_recording(api: &Library, c: Component, plan: &Recording) -> Result<Vec<Vec<f64>>, String> {

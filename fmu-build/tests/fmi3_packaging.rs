@@ -1,7 +1,8 @@
 //! The FMI 3.0 archive: reproducible bytes, its layout, the same libraries as
 //! the FMI 2.0 archive under FMI 3's platform folders, and its documentation
 //! page listing exactly those (packaging only: the other platforms' libraries
-//! here are stand-in bytes; tests/cross/run.sh runs the real ones).
+//! here are stand-in bytes; tests/cross/run.sh runs the real ones). Its
+//! reference results are checked in tests/evidence.rs.
 mod common;
 
 use common::{assert_modes, pinned_library as library, profile_entry_names};
@@ -14,6 +15,15 @@ fn shared_library() -> Vec<u8> {
     let path = fmu_build::cdylib::build_release_cdylib().expect("release build of the library");
     std::fs::read(path).expect("built library is readable")
 }
+
+/// The FMI-LS-REF files, after the profiles, sorted by path.
+const EVIDENCE: [&str; 5] = [
+    "documentation/fmi-ls-ref.txt",
+    "extra/org.fmi-standard.fmi-ls-ref/default.exp",
+    "extra/org.fmi-standard.fmi-ls-ref/default_in.csv",
+    "extra/org.fmi-standard.fmi-ls-ref/default_ref.csv",
+    "extra/org.fmi-standard.fmi-ls-ref/fmi-ls-manifest.xml",
+];
 
 #[test]
 fn the_fmi3_archive_is_reproducible_and_laid_out_for_fmi3() {
@@ -30,6 +40,7 @@ fn the_fmi3_archive_is_reproducible_and_laid_out_for_fmi3() {
     let profiles = profile_entry_names();
     let mut expected: Vec<&str> = ENTRIES.to_vec();
     expected.extend(profiles.iter().map(String::as_str));
+    expected.extend(EVIDENCE);
     assert_eq!(names, expected);
     assert_modes(&entries, |name| name == SO_ENTRY);
     assert_eq!(read_entry(&fmu, SO_ENTRY).unwrap(), so);
@@ -49,10 +60,15 @@ fn the_fmi3_archive_is_reproducible_and_laid_out_for_fmi3() {
 
 #[test]
 fn every_platform_goes_to_its_fmi3_folder_after_linux64_and_the_page_lists_exactly_them() {
+    // linux64's is the real one: the reference results are recorded by running it.
     let stand_in = |p: Platform| format!("library for {}", p.name()).into_bytes();
+    let so = shared_library();
     let libraries: Vec<Library> = Platform::ALL
         .iter()
-        .map(|&p| library(p, stand_in(p)))
+        .map(|&p| match p {
+            Platform::Linux64 => library(p, so.clone()),
+            _ => library(p, stand_in(p)),
+        })
         .collect();
     let fmu = fmu3_bytes(&libraries).unwrap();
     let entries = listing(&fmu).unwrap();
@@ -70,6 +86,11 @@ fn every_platform_goes_to_its_fmi3_folder_after_linux64_and_the_page_lists_exact
             ICON_ENTRY,
             "resources/profiles/anguilliform.csv",
             "resources/profiles/paper_default.csv",
+            EVIDENCE[0],
+            EVIDENCE[1],
+            EVIDENCE[2],
+            EVIDENCE[3],
+            EVIDENCE[4],
         ]
     );
     assert_modes(&entries, |name| name.starts_with("binaries/"));

@@ -43,7 +43,12 @@ def test_archive_layout_uses_fmi3_platform_names_and_carries_the_icon(fmu_path, 
         assert names == (["modelDescription.xml"] + [n for n, _ in expected]
                          + ["documentation/index.html", "terminalsAndIcons/icon.png",
                             "resources/profiles/anguilliform.csv",
-                            "resources/profiles/paper_default.csv"])
+                            "resources/profiles/paper_default.csv",
+                            "documentation/fmi-ls-ref.txt",
+                            "extra/org.fmi-standard.fmi-ls-ref/default.exp",
+                            "extra/org.fmi-standard.fmi-ls-ref/default_in.csv",
+                            "extra/org.fmi-standard.fmi-ls-ref/default_ref.csv",
+                            "extra/org.fmi-standard.fmi-ls-ref/fmi-ls-manifest.xml"])
         for name, library in expected:
             assert z.read(name) == library, name
         assert z.read("terminalsAndIcons/icon.png")[:8] == b"\x89PNG\r\n\x1a\n"
