@@ -145,6 +145,23 @@ fn check_table(params: &Params, inputs: &GaitInputs) -> Result<(), String> {
     Ok(())
 }
 
+/// A directional derivative is answered only where it is finite: at a state
+/// the setters accept the tangent may still overflow (huge filter rates), and
+/// the importer is told which unknown instead of given a NaN with OK.
+fn refuse_non_finite(unknowns: &[u32], sensitivity: &[f64]) -> Result<(), String> {
+    let Some((&vr, &value)) = unknowns
+        .iter()
+        .zip(sensitivity)
+        .find(|(_, d)| !d.is_finite())
+    else {
+        return Ok(());
+    };
+    let name = variables::find(VarType::Real, vr).map_or("an unknown", |v| v.name);
+    Err(format!(
+        "the directional derivative of {name} (value reference {vr}) is {value} at this state: not finite"
+    ))
+}
+
 fn is_integration_failure(e: &ModelError) -> bool {
     matches!(
         e,
@@ -155,6 +172,9 @@ fn is_integration_failure(e: &ModelError) -> bool {
 }
 
 const PHASE: usize = crate::model::dynamics::state::PHASE;
+
+/// The most cycle-sample levels one event records: a hundred gait cycles.
+const MAX_SAMPLES_PER_EVENT: i64 = 100 * crate::model::cycle::SAMPLES_PER_CYCLE;
 
 impl EelFmu {
     /// The parameters with the table `body.profile` names loaded (spec section
@@ -467,7 +487,8 @@ impl Model for EelFmu {
             seed,
             sensitivity,
         )
-        .map_err(Refusal::Error)
+        .map_err(Refusal::Error)?;
+        refuse_non_finite(unknowns, sensitivity).map_err(Refusal::Error)
     }
 
     fn provides_model_exchange() -> bool {
@@ -534,10 +555,21 @@ impl Model for EelFmu {
     }
 
     /// Records every cycle sample the phase has reached (one per event, unless
-    /// the solver stepped over several levels at once).
+    /// the solver stepped over several levels at once). A phase that an
+    /// importer moved further than [`MAX_SAMPLES_PER_EVENT`] levels is refused
+    /// before any is recorded: no solver steps over a hundred gait cycles, and
+    /// recording a sample per level of such a jump would not end.
     fn update_discrete_states(&mut self) -> Result<EventUpdate, Refusal> {
         let mut level = self.sample_level;
         let swimmer = self.initialised_mut()?;
+        let phase = swimmer.state()[PHASE];
+        let passed = sample_index(phase).saturating_sub(level);
+        if passed > MAX_SAMPLES_PER_EVENT {
+            return Err(Refusal::Error(format!(
+                "{} = {phase} refused: it passed {passed} cycle-sample levels since the last event, more than the {MAX_SAMPLES_PER_EVENT} of a hundred gait cycles",
+                state_name(PHASE)
+            )));
+        }
         while swimmer.sample_indicator(level) >= 0.0 {
             level += 1;
             swimmer.record_sample(level);
