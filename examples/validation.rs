@@ -713,7 +713,23 @@ fn table(rows: &[Row]) -> String {
     t
 }
 
+/// Registers DejaVu Sans (the `dejavu` crate's bytes) with plotters' `ab_glyph`
+/// rasteriser under the family the plots name, so that their text is laid out with
+/// the same metrics on any machine, with or without system fonts.
+fn register_font() {
+    use plotters::style::{FontStyle, register_font};
+    for (style, bytes) in [
+        (FontStyle::Normal, dejavu::sans::regular()),
+        (FontStyle::Bold, dejavu::sans::bold()),
+    ] {
+        if register_font("sans-serif", style, bytes).is_err() {
+            panic!("DejaVu Sans is not a font plotters can read");
+        }
+    }
+}
+
 fn main() {
+    register_font();
     std::fs::create_dir_all(OUT).expect("creates docs/validation");
     let started = std::time::Instant::now();
     let mut log = String::new();
