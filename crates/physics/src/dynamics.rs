@@ -12,9 +12,9 @@ use super::gait::{self, GaitJets, N_FILTERS};
 use super::geometry::Geometry;
 use super::kinematics::{
     CellKinematics, HeadState, PointKinematics, Shape, TailTip, body_kinematics,
-    body_kinematics_in_plane,
 };
 use super::loads;
+use super::math::known::{InPlane, Space};
 use super::math::{Mat3, Quat, Real, Vec3, solve_spd6};
 use super::params::{GaitLaw, Params};
 
@@ -419,12 +419,14 @@ impl<T: Real> Dynamics<T> {
         let planar = self.stays_in_plane(head.v0_head, head.w0_head, &water);
         let w = &mut self.work;
         w.in_plane = planar;
-        let kinematics = if planar {
-            body_kinematics_in_plane
-        } else {
-            body_kinematics
-        };
-        kinematics(&head, &w.shape, water.current, &mut w.cells, &mut w.nodes);
+        body_kinematics(
+            planar,
+            &head,
+            &w.shape,
+            water.current,
+            &mut w.cells,
+            &mut w.nodes,
+        );
         head
     }
 
@@ -548,11 +550,14 @@ impl<T: Real> Dynamics<T> {
         let w = &mut self.work;
         let (sweep, power): (loads::Sweep<T>, loads::Power<T>) = if w.in_plane {
             (
-                loads::sweep_from_tail_in_plane,
-                loads::actuation_power_in_plane,
+                loads::sweep_from_tail::<T, InPlane>,
+                loads::actuation_power::<T, InPlane>,
             )
         } else {
-            (loads::sweep_from_tail, loads::actuation_power)
+            (
+                loads::sweep_from_tail::<T, Space>,
+                loads::actuation_power::<T, Space>,
+            )
         };
         sweep(
             &self.geom,

@@ -2,9 +2,10 @@
 //! (spec-3d section 7). Vectors in head-frame components.
 use super::geometry::Geometry;
 use super::kinematics::{CellKinematics, PointKinematics, Shape};
+use super::math::known::{Cross, Dot, Flat, Frame, I, Normal, O, Plane, Scalar, Stores};
 use super::math::{Mat3, Real, Vec3};
 
-/// [`sweep_from_tail`] or its in-plane form.
+/// [`sweep_from_tail`] in space or in the plane (`dynamics::in_plane`).
 pub type Sweep<T> = fn(
     &Geometry,
     &[PointKinematics<T>],
@@ -16,16 +17,18 @@ pub type Sweep<T> = fn(
     &mut [Vec3<T>],
 );
 
-/// [`actuation_power`] or its in-plane form.
+/// [`actuation_power`] in space or in the plane.
 pub type Power<T> = fn(&Shape<T>, &[Vec3<T>]) -> T;
 
 /// Internal force N and moment C at every node, N and N m: the wrench exerted
 /// by the part [0, X) on the part (X, L], C about r(X).
 ///
 /// `net_load[i]` is the lineic mu r'' - f of segment i (N/m) and `spin_load[i]`
-/// its lineic d(R J R^T w)/dt - c (N m/m), applied at its midpoint.
+/// its lineic d(R J R^T w)/dt - c (N m/m), applied at its midpoint. In the plane
+/// ([`InPlane`](crate::math::known::InPlane)) the forces lie in it and the moments
+/// along e3.
 #[allow(clippy::too_many_arguments)]
-pub fn sweep_from_tail<T: Real>(
+pub fn sweep_from_tail<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
     geom: &Geometry,
     nodes: &[PointKinematics<T>],
     cells: &[CellKinematics<T>],
@@ -38,9 +41,10 @@ pub fn sweep_from_tail<T: Real>(
     let n = geom.cells;
     let h = geom.h;
     // The wrench at node i + 1, carried from one segment to the next towards the nose.
-    let (mut force, mut moment) = (-tail_force, Vec3::zero());
-    internal_force[n] = force;
-    internal_moment[n] = moment;
+    let mut force = -Flat::<T, P>::load(tail_force);
+    let mut moment = Normal::<T, P>::load(Vec3::zero());
+    internal_force[n] = force.store();
+    internal_moment[n] = moment.store();
     let segments = nodes
         .windows(2)
         .zip(cells)
@@ -51,50 +55,13 @@ pub fn sweep_from_tail<T: Real>(
                 .zip(&mut internal_moment[..n]),
         );
     for (((ends, cell), (&g, &spin)), (force_out, moment_out)) in segments.rev() {
-        let (ra, rb) = (ends[0].d, ends[1].d);
-        moment = moment + (rb - ra).cross(force) + ((cell.point.d - ra).cross(g) + spin) * h;
+        let (ra, rb) = (Flat::<T, P>::load(ends[0].d), Flat::<T, P>::load(ends[1].d));
+        let (g, spin) = (Flat::<T, P>::load(g), Normal::<T, P>::load(spin));
+        let lever = Flat::<T, P>::load(cell.point.d) - ra;
+        moment = moment + (rb - ra).cross(force) + (lever.cross(g) + spin) * h;
         force = force + g * h;
-        *force_out = force;
-        *moment_out = moment;
-    }
-}
-
-/// [`sweep_from_tail`] of a body in its plane (`dynamics::in_plane`): forces in the
-/// plane, moments along e3; the same values up to the sign of an exact zero.
-#[allow(clippy::too_many_arguments)]
-pub fn sweep_from_tail_in_plane<T: Real>(
-    geom: &Geometry,
-    nodes: &[PointKinematics<T>],
-    cells: &[CellKinematics<T>],
-    net_load: &[Vec3<T>],
-    spin_load: &[Vec3<T>],
-    tail_force: Vec3<T>,
-    internal_force: &mut [Vec3<T>],
-    internal_moment: &mut [Vec3<T>],
-) {
-    let (n, h, zero) = (geom.cells, geom.h, T::zero());
-    let (mut force, mut moment) = ([-tail_force.x, -tail_force.y], zero);
-    internal_force[n] = Vec3::new(force[0], force[1], zero);
-    internal_moment[n] = Vec3::zero();
-    let segments = nodes
-        .windows(2)
-        .zip(cells)
-        .zip(net_load.iter().zip(spin_load))
-        .zip(
-            internal_force[..n]
-                .iter_mut()
-                .zip(&mut internal_moment[..n]),
-        );
-    for (((ends, cell), (g, spin)), (force_out, moment_out)) in segments.rev() {
-        let (ra, rb, c) = (ends[0].d, ends[1].d, cell.point.d);
-        let arm = [rb.x - ra.x, rb.y - ra.y];
-        let lever = [c.x - ra.x, c.y - ra.y];
-        moment = moment
-            + (arm[0] * force[1] - arm[1] * force[0])
-            + ((lever[0] * g.y - lever[1] * g.x) + spin.z) * h;
-        force = [force[0] + g.x * h, force[1] + g.y * h];
-        *force_out = Vec3::new(force[0], force[1], zero);
-        *moment_out = Vec3::new(zero, zero, moment);
+        *force_out = force.store();
+        *moment_out = moment.store();
     }
 }
 
@@ -104,7 +71,10 @@ pub fn sweep_from_tail_in_plane<T: Real>(
 /// half turn (`kinematics`). This is the discrete form of integral C . (R dK/dt) dX
 /// that the discrete dynamics conserves exactly; in the plane it is the 2-D
 /// sum of (C_i + C_i+1) / 2 dkappa_i/dt h.
-pub fn actuation_power<T: Real>(shape: &Shape<T>, moment: &[Vec3<T>]) -> T {
+pub fn actuation_power<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
+    shape: &Shape<T>,
+    moment: &[Vec3<T>],
+) -> T {
     let mut p = T::zero();
     let segments = shape
         .half_turn_rate
@@ -112,17 +82,13 @@ pub fn actuation_power<T: Real>(shape: &Shape<T>, moment: &[Vec3<T>]) -> T {
         .zip(&shape.mid_frame)
         .zip(&shape.node_frame[1..])
         .zip(moment.windows(2));
+    let moment_at = |m: &Vec3<T>| Normal::<T, P>::load(*m);
     for (((&spin, mid), node), ends) in segments {
-        p = p + ends[0].dot(mid.mul_vec(spin)) + ends[1].dot(node.mul_vec(spin));
-    }
-    p
-}
-
-/// [`actuation_power`] of a body in its plane: every spin and moment along e3.
-pub fn actuation_power_in_plane<T: Real>(shape: &Shape<T>, moment: &[Vec3<T>]) -> T {
-    let mut p = T::zero();
-    for (&spin, ends) in shape.half_turn_rate.iter().zip(moment.windows(2)) {
-        p = p + ends[0].z * spin.z + ends[1].z * spin.z;
+        let spin = Normal::<T, P>::load(spin);
+        let (mid, node) = (Frame::<T, P>::read(mid), Frame::<T, P>::read(node));
+        p = p
+            + moment_at(&ends[0]).dot_with(mid.mul_vec(spin))
+            + moment_at(&ends[1]).dot_with(node.mul_vec(spin));
     }
     p
 }

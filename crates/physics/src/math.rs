@@ -12,6 +12,9 @@ use num_dual::Dual64;
 use std::fmt::Debug;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
+pub mod known;
+use known::{One, Zero};
+
 /// A real scalar: `f64`, or a dual number carrying a directional derivative.
 ///
 /// Comparisons and branches use [`Real::re`], the value; the laws of the model are
@@ -31,6 +34,10 @@ pub trait Real:
     + Sub<f64, Output = Self>
     + Mul<f64, Output = Self>
     + Div<f64, Output = Self>
+    + Add<Zero, Output = Self>
+    + Sub<Zero, Output = Self>
+    + Mul<Zero, Output = Zero>
+    + Mul<One, Output = Self>
 {
     /// A constant (zero derivative).
     fn cst(x: f64) -> Self;
@@ -508,6 +515,7 @@ pub fn four_fifths_and_inverse_fifth_root(x: f64) -> (f64, f64) {
 /// `RealField`, whose `f64` functions are the platform's maths library; this
 /// needs only `sqrt`, exact everywhere, and works on any [`Real`].
 #[allow(clippy::needless_range_loop)] // the index form is the textbook algorithm
+#[inline]
 pub fn solve_spd6<T: Real>(m: &[[T; 6]; 6], b: &[T; 6]) -> Option<[T; 6]> {
     let mut l = [[T::zero(); 6]; 6];
     for j in 0..6 {
