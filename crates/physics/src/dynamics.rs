@@ -14,8 +14,10 @@ use super::kinematics::{
     CellKinematics, HeadState, PointKinematics, Shape, TailTip, body_kinematics,
 };
 use super::loads;
-use super::math::known::{InPlane, Space};
-use super::math::{Mat3, Quat, Real, Vec3, solve_spd6};
+use super::math::known::{
+    Cross, Dot, Flat, FrameRef, I, InPlane, Kind, Normal, O, Plane, Scalar, Space, Stores, Vector,
+};
+use super::math::{Quat, Real, Vec3, solve_spd6};
 use super::params::{GaitLaw, Params};
 
 mod in_plane;
@@ -320,11 +322,15 @@ impl<T: Real> std::ops::Add for Sym3<T> {
     }
 }
 
-/// The section's inertia tensor R diag(j) R^T applied to v.
+/// The section's inertia tensor R diag(j) R^T applied to the spin-like v.
 #[inline]
-fn inertia_times<T: Real>(frame: &Mat3<T>, j: [f64; 3], v: Vec3<T>) -> Vec3<T> {
+fn inertia_times<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
+    frame: &FrameRef<'_, T, P>,
+    j: [f64; 3],
+    v: Normal<T, P>,
+) -> Normal<T, P> {
     let s = frame.tr_mul_vec(v);
-    frame.mul_vec(Vec3::new(s.x * j[0], s.y * j[1], s.z * j[2]))
+    frame.mul_vec(Vector::new(s.x * j[0], s.y * j[1], s.z * j[2]))
 }
 
 impl<T: Real> Dynamics<T> {
@@ -494,9 +500,9 @@ impl<T: Real> Dynamics<T> {
         let (acc, ang_acc) = (Vec3::new(q[0], q[1], q[2]), Vec3::new(q[3], q[4], q[5]));
         let nose_force = self.nose_force(&nose, acc);
         let [fluid, gravity, kinetic] = if planar {
-            self.complete_loads_in_plane(acc, ang_acc.z, &water)
+            self.complete_loads::<InPlane>(acc, ang_acc, &water)
         } else {
-            self.complete_loads(acc, ang_acc, &water)
+            self.complete_loads::<Space>(acc, ang_acc, &water)
         };
         self.work.tail_force = tail;
         let power_fluid = self.fluid_power(fluid, &water, tail, nose_force);
@@ -711,10 +717,25 @@ impl<T: Real> Dynamics<T> {
     /// The whole fluid loads and the net loads of every cell from r'' and dw/dt,
     /// and the powers they make (spec-3d section 8): P_f over the fluid loads
     /// relative to the water (without the point loads, added by the caller), P_g,
-    /// and dKE/dt.
-    fn complete_loads(&mut self, acc: Vec3<T>, ang_acc: Vec3<T>, water: &Water<T>) -> [T; 3] {
+    /// and dKE/dt. In the plane ([`InPlane`]) the weight's loads are known zeros
+    /// (`in_plane`: no net weight), so P_g is zero. Kept out of line: inlined into
+    /// `evaluate_kinematics` it cost 2.6 % more instructions per plain right-hand
+    /// side of the helix (callgrind, docs/speed-baseline.md's `dd_count`).
+    #[inline(never)]
+    fn complete_loads<P: Plane<T>>(
+        &mut self,
+        acc: Vec3<T>,
+        ang_acc: Vec3<T>,
+        water: &Water<T>,
+    ) -> [T; 3]
+    where
+        T: Scalar<O<T, P>, I<T, P>>,
+    {
         let w = &mut self.work;
-        let (mut fluid, mut gravity, mut kinetic) = (T::zero(), T::zero(), T::zero());
+        let (acc, ang_acc) = (Flat::<T, P>::load(acc), Normal::<T, P>::load(ang_acc));
+        let current = Flat::<T, P>::load(water.current);
+        let (mut fluid, mut gravity, mut kinetic) =
+            (T::zero(), <O<T, P>>::load(T::zero()), T::zero());
         let cells = w
             .cells
             .iter()
@@ -722,22 +743,31 @@ impl<T: Real> Dynamics<T> {
             .zip(&w.loads)
             .zip(w.net_load.iter_mut().zip(&mut w.spin_load));
         for (((k, c), l), (net_load, spin_load)) in cells {
-            let r = &k.frame;
-            let (t1, t2, t3) = (r.c[0], r.c[1], r.c[2]);
-            let a = acc + ang_acc.cross(k.point.d) + k.point.acc_free;
-            let dw = ang_acc + k.spin_acc_free;
-            let fluid_force =
-                l.fluid_force - t2.scale(t2.dot(a) * c.ma2) - t3.scale(t3.dot(a) * c.ma3);
-            let fluid_couple = l.fluid_couple - t1.scale(t1.dot(dw) * c.ia);
-            let jdw = inertia_times(r, c.j, dw);
-            *net_load = a * c.mu - fluid_force - l.body_force;
-            *spin_load = jdw + k.w.cross(l.spin_momentum) - fluid_couple - l.body_couple;
-            let vel = k.point.vel;
-            fluid = fluid + fluid_force.dot(vel - water.current) + fluid_couple.dot(k.w);
-            gravity = gravity + l.body_force.dot(vel) + l.body_couple.dot(k.w);
-            kinetic = kinetic + vel.dot(a) * c.mu + k.w.dot(jdw);
+            let r = FrameRef::<T, P>::new(&k.frame);
+            let (d, free) = (
+                Flat::<T, P>::load(k.point.d),
+                Flat::<T, P>::load(k.point.acc_free),
+            );
+            let (vel, spin) = (Flat::<T, P>::load(k.point.vel), Normal::<T, P>::load(k.w));
+            let body_force = Vector::<O<T, P>, O<T, P>, O<T, P>>::load(l.body_force);
+            let body_couple = Vector::<O<T, P>, O<T, P>, O<T, P>>::load(l.body_couple);
+            let spin_momentum = Normal::<T, P>::load(l.spin_momentum);
+            let a = acc + ang_acc.cross(d) + free;
+            let dw = ang_acc + Normal::<T, P>::load(k.spin_acc_free);
+            let fluid_force = Flat::<T, P>::load(l.fluid_force)
+                - r.t2() * (r.t2().dot_with(a) * c.ma2)
+                - r.t3() * (r.t3().dot_with(a) * c.ma3);
+            let fluid_couple =
+                Normal::<T, P>::load(l.fluid_couple) - r.t1() * (r.t1().dot_with(dw) * c.ia);
+            let jdw = inertia_times(&r, c.j, dw);
+            *net_load = (a * c.mu - fluid_force - body_force).store();
+            *spin_load = (jdw + spin.cross(spin_momentum) - fluid_couple - body_couple).store();
+            fluid = fluid + fluid_force.dot_with(vel - current) + fluid_couple.dot_with(spin);
+            gravity = gravity + body_force.dot_with(vel) + body_couple.dot_with(spin);
+            kinetic = kinetic + vel.dot_with(a) * c.mu + spin.dot_with(jdw);
         }
-        [fluid, gravity, kinetic].map(|p| p * self.geom.h)
+        let h = self.geom.h;
+        [fluid * h, (gravity * h).stored(), kinetic * h]
     }
 
     /// P_f = -[integral (f.(r' - U_c) + c.w) + F_rT.(r'(L) - U_c) + (F_rH + F_vH).(r'(0) - U_c)]
@@ -758,16 +788,25 @@ impl<T: Real> Dynamics<T> {
 
     /// KE = (1/2) integral (mu |r'|^2 + w . R J R^T w), J, from the last kinematics.
     pub fn kinetic_energy(&self) -> T {
+        if self.work.in_plane {
+            self.kinetic_energy_in::<InPlane>()
+        } else {
+            self.kinetic_energy_in::<Space>()
+        }
+    }
+
+    /// [`Self::kinetic_energy`] with the kinds of plane P.
+    fn kinetic_energy_in<P: Plane<T>>(&self) -> T
+    where
+        T: Scalar<O<T, P>, I<T, P>>,
+    {
         let (g, w) = (&self.geom, &self.work);
         let mut e = T::zero();
         for i in 0..g.cells {
             let k = &w.cells[i];
-            let spin = if w.in_plane {
-                k.w.z * (k.w.z * g.j[i][2])
-            } else {
-                k.w.dot(inertia_times(&k.frame, g.j[i], k.w))
-            };
-            e = e + k.point.vel.norm_squared() * g.mu[i] + spin;
+            let spin = Normal::<T, P>::load(k.w);
+            let inertia = inertia_times(&FrameRef::<T, P>::new(&k.frame), g.j[i], spin);
+            e = e + k.point.vel.norm_squared() * g.mu[i] + spin.dot_with(inertia);
         }
         e * (0.5 * g.h)
     }
@@ -784,7 +823,8 @@ impl<T: Real> Dynamics<T> {
             let fluid = r.mul_vec(Vec3::new(T::zero(), k.v.y * g.ma2[i], k.v.z * g.ma3[i]));
             let local = k.point.vel * g.mu[i] + fluid;
             p = p + local;
-            let spin = inertia_times(r, g.j[i], k.w) + r.c[0].scale(k.spin.x * g.ia[i]);
+            let spin = inertia_times::<T, Space>(&FrameRef::new(r), g.j[i], Stores::load(k.w));
+            let spin = spin.store() + r.c[0].scale(k.spin.x * g.ia[i]);
             l = l + k.point.d.cross(local) + spin;
         }
         let (p, l) = (head.to_world(p * g.h), head.to_world(l * g.h));

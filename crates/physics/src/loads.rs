@@ -2,7 +2,7 @@
 //! (spec-3d section 7). Vectors in head-frame components.
 use super::geometry::Geometry;
 use super::kinematics::{CellKinematics, PointKinematics, Shape};
-use super::math::known::{Cross, Dot, Flat, Frame, I, Normal, O, Plane, Scalar, Stores};
+use super::math::known::{Cross, Dot, Flat, FrameRef, I, Normal, O, Plane, Scalar, Stores};
 use super::math::{Mat3, Real, Vec3};
 
 /// [`sweep_from_tail`] in space or in the plane (`dynamics::in_plane`).
@@ -85,7 +85,7 @@ pub fn actuation_power<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
     let moment_at = |m: &Vec3<T>| Normal::<T, P>::load(*m);
     for (((&spin, mid), node), ends) in segments {
         let spin = Normal::<T, P>::load(spin);
-        let (mid, node) = (Frame::<T, P>::read(mid), Frame::<T, P>::read(node));
+        let (mid, node) = (FrameRef::<T, P>::new(mid), FrameRef::<T, P>::new(node));
         p = p
             + moment_at(&ends[0]).dot_with(mid.mul_vec(spin))
             + moment_at(&ends[1]).dot_with(node.mul_vec(spin));

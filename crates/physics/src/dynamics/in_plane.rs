@@ -3,14 +3,22 @@
 //! head moves in that plane, in still or plane-bound water, with no net weight out
 //! of it ([`Dynamics::stays_in_plane`]). Every vector then has no third head-frame
 //! component, every section frame is [t1 t2 e3] and every spin, couple and moment
-//! lies along e3; the loops over the cells below are the general ones of
-//! `dynamics` and `loads` without their products by those exact zeros and ones, so
-//! they give the same values (`fluid::reactive_loads` with v3 = 0 and the spin along
-//! t3 among them) up to the sign of an exact zero (a test compares them
-//! with the general forms bit for bit). The out-of-plane accelerations are exactly
-//! zero, so the 6x6 system keeps its general solve with an identity in place of
-//! its out-of-plane block: the Cholesky factors of the in-plane rows are the same
-//! numbers either way, since their coupling to that block is zero.
+//! lies along e3.
+//!
+//! The kinematics, the loads' sweep, the completion of the loads and the kinetic
+//! energy take their general formulas over the plane's known zeros
+//! (`math::known`). The assembly of the 6x6 system below is still a second copy:
+//! the general loop without its products by those zeros and ones, giving the same
+//! values (`fluid::reactive_loads` with v3 = 0 and the spin along t3 among them)
+//! up to the sign of an exact zero (a test compares them with the general forms
+//! bit for bit). Sharing it needs three more kinds than the plane's zeros: the
+//! mass tensor's diagonal, a scalar in space but the constant mu (an f64) in the
+//! plane, whose f64 sum is what the in-plane bits and counts are; the steady
+//! current, whose rate is a known zero in either plane; and the out-of-plane block
+//! of the system, which the plane replaces by an identity. The out-of-plane
+//! accelerations are exactly zero, so the 6x6 system keeps its general solve with
+//! that identity: the Cholesky factors of the in-plane rows are the same numbers
+//! either way, since their coupling to that block is zero.
 use super::super::math::{Real, Vec3};
 use super::{CellLoads, Dynamics, Nose, System, Water};
 
@@ -140,47 +148,6 @@ impl<T: Real> Dynamics<T> {
         sys.b[1] = sum.b_lin[1] * h + tail.y;
         sys.b[5] = sum.b_ang_z * h + (tail_arm.x * tail.y - tail_arm.y * tail.x);
         sys
-    }
-
-    /// [`Self::complete_loads`] in the plane: P_g is zero there (no net weight).
-    pub(super) fn complete_loads_in_plane(
-        &mut self,
-        acc: Vec3<T>,
-        ang_acc_z: T,
-        water: &Water<T>,
-    ) -> [T; 3] {
-        let zero = T::zero();
-        let w = &mut self.work;
-        let (mut fluid, mut kinetic) = (zero, zero);
-        let cells = w
-            .cells
-            .iter()
-            .zip(&self.sections)
-            .zip(&w.loads)
-            .zip(w.net_load.iter_mut().zip(&mut w.spin_load));
-        for (((k, c), l), (net_load, spin_load)) in cells {
-            let (t2, d, free) = (k.frame.c[1], k.point.d, k.point.acc_free);
-            let a = [
-                acc.x - ang_acc_z * d.y + free.x,
-                acc.y + ang_acc_z * d.x + free.y,
-            ];
-            let dw = ang_acc_z + k.spin_acc_free.z;
-            let along_t2 = (t2.x * a[0] + t2.y * a[1]) * c.ma2;
-            let force = [
-                l.fluid_force.x - t2.x * along_t2,
-                l.fluid_force.y - t2.y * along_t2,
-            ];
-            let couple = l.fluid_couple.z;
-            let jdw = dw * c.j[2];
-            *net_load = Vec3::new(a[0] * c.mu - force[0], a[1] * c.mu - force[1], zero);
-            *spin_load = Vec3::new(zero, zero, jdw - couple);
-            let (vel, spin) = (k.point.vel, k.w.z);
-            let (ux, uy) = (vel.x - water.current.x, vel.y - water.current.y);
-            fluid = fluid + (force[0] * ux + force[1] * uy) + couple * spin;
-            kinetic = kinetic + (vel.x * a[0] + vel.y * a[1]) * c.mu + spin * jdw;
-        }
-        let h = self.geom.h;
-        [fluid * h, zero, kinetic * h]
     }
 }
 

@@ -15,6 +15,7 @@
 //! normal to it (spins, couples, moments), and a component known to be zero in
 //! every case (the first of d(e1)/dt in the section frame) is `Zero` in both.
 use std::fmt::Debug;
+use std::marker::PhantomData;
 use std::ops::{Add, Mul, Neg, Sub};
 
 use num_dual::Dual64;
@@ -416,6 +417,77 @@ impl<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>> Frame<T, P> {
             t2: self.mul_vec(n.t2),
             t3: self.mul_vec(n.t3),
         }
+    }
+}
+
+/// A stored section frame, its columns read where they are used: a frame of dual
+/// numbers (18 f64) does not fit in the registers, and reading it whole before the
+/// arithmetic that uses it spills it (measured: a few per cent of a dual
+/// evaluation in `dynamics::complete_loads`).
+#[derive(Clone, Copy)]
+pub struct FrameRef<'a, T: Real, P: Plane<T>> {
+    m: &'a Mat3<T>,
+    plane: PhantomData<P>,
+}
+
+impl<'a, T: Real, P: Plane<T>> FrameRef<'a, T, P> {
+    #[inline]
+    pub fn new(m: &'a Mat3<T>) -> Self {
+        FrameRef {
+            m,
+            plane: PhantomData,
+        }
+    }
+
+    #[inline]
+    pub fn t1(&self) -> Flat<T, P> {
+        Stores::load(self.m.c[0])
+    }
+
+    #[inline]
+    pub fn t2(&self) -> Flat<T, P> {
+        Stores::load(self.m.c[1])
+    }
+
+    #[inline]
+    pub fn t3(&self) -> Axis<T, P> {
+        Stores::load(self.m.c[2])
+    }
+}
+
+impl<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>> FrameRef<'_, T, P> {
+    /// M v = t1 v_x + t2 v_y + t3 v_z.
+    #[inline]
+    #[allow(clippy::type_complexity)]
+    pub fn mul_vec<A: Copy, B: Copy, C: Copy>(
+        &self,
+        v: Vector<A, B, C>,
+    ) -> Summed<Summed<Scaled<Flat<T, P>, A>, Scaled<Flat<T, P>, B>>, Scaled<Axis<T, P>, C>>
+    where
+        Flat<T, P>: Mul<A> + Mul<B>,
+        Axis<T, P>: Mul<C>,
+        Scaled<Flat<T, P>, A>: Add<Scaled<Flat<T, P>, B>>,
+        Summed<Scaled<Flat<T, P>, A>, Scaled<Flat<T, P>, B>>: Add<Scaled<Axis<T, P>, C>>,
+    {
+        self.t1() * v.x + self.t2() * v.y + self.t3() * v.z
+    }
+
+    /// M^T v: the components of v on the columns.
+    #[inline]
+    #[allow(clippy::type_complexity)]
+    pub fn tr_mul_vec<V: Copy>(
+        &self,
+        v: V,
+    ) -> Vector<Dotted<Flat<T, P>, V>, Dotted<Flat<T, P>, V>, Dotted<Axis<T, P>, V>>
+    where
+        Flat<T, P>: Dot<V>,
+        Axis<T, P>: Dot<V>,
+    {
+        Vector::new(
+            self.t1().dot_with(v),
+            self.t2().dot_with(v),
+            self.t3().dot_with(v),
+        )
     }
 }
 
