@@ -8,6 +8,24 @@
 //! functions of `f64` come from the pure-Rust `libm` crate, not the platform's
 //! maths library, so that results are bit-identical on every platform the FMU
 //! is built for; `sqrt` is IEEE-exact everywhere and stays the hardware one.
+//!
+//! # Why not nalgebra's types
+//!
+//! num-dual (its `nalgebra` feature) makes `Dual64` a nalgebra `RealField`, so
+//! nalgebra's `Vector3`, `Matrix3`, `UnitQuaternion` and `Matrix6` would serve both
+//! scalars. `examples/nalgebra_count.rs` measures each piece against ours over 100
+//! cells (callgrind, instructions per cell or per solve, f64 / `Dual64`):
+//!
+//! | piece | bits | ours | nalgebra |
+//! |---|---|---|---|
+//! | `Vec3` (node kinematics: cross, add, scale) | same | 43.7 / 126.5 | 43.7 / 130.0 (+2.8 % dual) |
+//! | `Mat3` (R^T (R v + u)) | same | 40.9 / 121.2 | 41.0 / 142.6 (+17.7 % dual) |
+//! | `Quat` (normalised, to a matrix) | differ | 47.2 / 123.2 | 46.2 / 141.2 (+14.6 % dual) |
+//! | [`solve_spd6`] (Cholesky, 6x6) | differ | 783 / 1384 | 574 / 2222 (+61 % dual) |
+//!
+//! Every piece costs over dual numbers, which a directional derivative evaluates
+//! everywhere, and the quaternion and the solve would move the bits (nalgebra
+//! normalises and factors in another order). So the model keeps its own types.
 use num_dual::Dual64;
 use std::fmt::Debug;
 use std::ops::{Add, Div, Mul, Neg, Sub};
