@@ -11,11 +11,14 @@
 //! the general loop without its products by those zeros and ones, giving the same
 //! values (`fluid::reactive_loads` with v3 = 0 and the spin along t3 among them)
 //! up to the sign of an exact zero (a test compares them with the general forms
-//! bit for bit). Sharing it needs three more kinds than the plane's zeros: the
-//! mass tensor's diagonal, a scalar in space but the constant mu (an f64) in the
-//! plane, whose f64 sum is what the in-plane bits and counts are; the steady
-//! current, whose rate is a known zero in either plane; and the out-of-plane block
-//! of the system, which the plane replaces by an identity. The out-of-plane
+//! bit for bit). It is kept because the general assembly over the plane's zeros
+//! does not reduce to it: the roll and pitch rows of the angular block (and their
+//! coupling to heave) are not zero in the plane, only decoupled from the in-plane
+//! rows, and the plane replaces that block by an identity. Sharing it would take,
+//! besides that override, an f64 kind for the diagonals that are constants in the
+//! plane (mu in the mass tensor, j3 in the angular one: the in-plane bits and counts
+//! are those of their f64 sums, not of a dual constant's) and a known-zero kind for
+//! a steady current's rate. The out-of-plane
 //! accelerations are exactly zero, so the 6x6 system keeps its general solve with
 //! that identity: the Cholesky factors of the in-plane rows are the same numbers
 //! either way, since their coupling to that block is zero.
@@ -53,7 +56,8 @@ impl<T: Real> Dynamics<T> {
                 || (self.neutral && water.up.x.is_zero() && water.up.y.is_zero()))
     }
 
-    /// [`Self::assemble`] in the plane: the rows and columns of V0_x, V0_y and w0_z.
+    /// [`Self::assemble`] in the plane: the rows and columns of V0_x, V0_y and w0_z
+    /// (a second copy of the assembly; the module's documentation says why).
     pub(super) fn assemble_in_plane(
         &mut self,
         water: &Water<T>,
