@@ -15,7 +15,8 @@ use super::kinematics::{
 };
 use super::loads;
 use super::math::known::{
-    Cross, Dot, Flat, FrameRef, I, InPlane, Kind, Normal, O, Plane, Scalar, Space, Stores, Vector,
+    Axis, C, Cross, Dot, Flat, FrameRef, I, InPlane, Kind, Normal, O, Plane, Scalar, Scalar3,
+    Space, Stores, Vector,
 };
 use super::math::{Quat, Real, Vec3, solve_spd6};
 use super::params::{GaitLaw, Params};
@@ -243,82 +244,171 @@ impl<T: Real> System<T> {
     }
 }
 
-/// A symmetric 3x3 matrix: (xx, yx, yy, zx, zy, zz).
+/// A symmetric 3x3 matrix by kinds: its in-plane entries (xx, yx, yy), its
+/// couplings out of the plane (zx, zy), and zz.
 #[derive(Clone, Copy, Debug)]
-struct Sym3<T: Real>([T; 6]);
+struct Sym3<T, O, Z> {
+    xx: T,
+    yx: T,
+    yy: T,
+    zx: O,
+    zy: O,
+    zz: Z,
+}
 
-impl<T: Real> Sym3<T> {
-    fn zero() -> Self {
-        Sym3([T::zero(); 6])
-    }
-
-    /// k I.
-    fn identity(k: f64) -> Self {
-        let (z, k) = (T::zero(), T::cst(k));
-        Sym3([k, z, k, z, z, k])
-    }
-
-    /// k t t^T.
+impl<T, O, Z, T2, O2, Z2> std::ops::Add<Sym3<T2, O2, Z2>> for Sym3<T, O, Z>
+where
+    T: std::ops::Add<T2, Output = T>,
+    O: std::ops::Add<O2, Output = O>,
+    Z: std::ops::Add<Z2>,
+{
+    type Output = Sym3<T, O, Z::Output>;
     #[inline]
-    fn outer(t: Vec3<T>, k: f64) -> Self {
-        let (x, y, z) = (t.x * k, t.y * k, t.z * k);
-        Sym3([x * t.x, y * t.x, y * t.y, z * t.x, z * t.y, z * t.z])
-    }
-
-    /// self + k t t^T.
-    #[inline]
-    fn plus_outer(self, t: Vec3<T>, k: f64) -> Self {
-        let (x, y, z) = (t.x * k, t.y * k, t.z * k);
-        let m = self.0;
-        Sym3([
-            m[0] + x * t.x,
-            m[1] + y * t.x,
-            m[2] + y * t.y,
-            m[3] + z * t.x,
-            m[4] + z * t.y,
-            m[5] + z * t.z,
-        ])
-    }
-
-    #[inline]
-    fn row(&self, i: usize) -> Vec3<T> {
-        let m = self.0;
-        match i {
-            0 => Vec3::new(m[0], m[1], m[3]),
-            1 => Vec3::new(m[1], m[2], m[4]),
-            _ => Vec3::new(m[3], m[4], m[5]),
+    fn add(self, o: Sym3<T2, O2, Z2>) -> Self::Output {
+        Sym3 {
+            xx: self.xx + o.xx,
+            yx: self.yx + o.yx,
+            yy: self.yy + o.yy,
+            zx: self.zx + o.zx,
+            zy: self.zy + o.zy,
+            zz: self.zz + o.zz,
         }
-    }
-
-    #[inline]
-    fn at(&self, i: usize, j: usize) -> T {
-        self.row(i).to_array()[j]
-    }
-
-    #[inline]
-    fn mul_vec(&self, v: Vec3<T>) -> Vec3<T> {
-        Vec3::new(self.row(0).dot(v), self.row(1).dot(v), self.row(2).dot(v))
-    }
-
-    /// hat(d)^T Mc hat(d) = -hat(d) P from the rows `p` of P = Mc hat(d): its column j
-    /// is (P e_j) x d.
-    #[inline]
-    fn hat_sandwich(p: &[Vec3<T>; 3], d: Vec3<T>) -> Self {
-        let column = |j: usize| {
-            let a = p.map(|r| r.to_array()[j]);
-            Vec3::new(a[0], a[1], a[2]).cross(d)
-        };
-        let (c0, c1, c2) = (column(0), column(1), column(2));
-        Sym3([c0.x, c0.y, c1.y, c0.z, c1.z, c2.z])
     }
 }
 
-impl<T: Real> std::ops::Add for Sym3<T> {
-    type Output = Self;
+/// A tensor's zz kind in plane P: a sum of constants in the plane ([`C`]).
+type Tensor<T, P> = Sym3<T, O<T, P>, C<T, P>>;
+
+/// A [`Tensor`]'s products, over plane P.
+struct Tensors<P>(std::marker::PhantomData<P>);
+
+impl<P> Tensors<P> {
+    /// mu I + m_a2 t2 t2^T + m_a3 t3 t3^T: each product added to the identity's
+    /// entry (in either order, the same sums).
     #[inline]
-    fn add(self, o: Self) -> Self {
-        let (a, b) = (self.0, o.0);
-        Sym3(std::array::from_fn(|i| a[i] + b[i]))
+    fn mass<T: Scalar3<O<T, P>, I<T, P>, C<T, P>>>(
+        mu: f64,
+        t2: Flat<T, P>,
+        ma2: f64,
+        t3: Axis<T, P>,
+        ma3: f64,
+    ) -> Tensor<T, P>
+    where
+        P: Plane<T>,
+    {
+        let (zero, mu) = (<O<T, P>>::load(T::zero()), P::constant(mu));
+        let (x, y, z) = (t2.x * ma2, t2.y * ma2, t2.z * ma2);
+        let (x3, y3, z3) = (t3.x * ma3, t3.y * ma3, t3.z * ma3);
+        Sym3 {
+            xx: x3 * t3.x + (x * t2.x + mu),
+            yx: y3 * t3.x + (y * t2.x + zero),
+            yy: y3 * t3.y + (y * t2.y + mu),
+            zx: z3 * t3.x + (z * t2.x + zero),
+            zy: z3 * t3.y + (z * t2.y + zero),
+            zz: z3 * t3.z + (z * t2.z + mu),
+        }
+    }
+
+    /// k1 t1 t1^T + k2 t2 t2^T + k3 t3 t3^T.
+    #[inline]
+    fn inertia<T: Scalar3<O<T, P>, I<T, P>, C<T, P>>>(
+        t1: Flat<T, P>,
+        k1: f64,
+        t2: Flat<T, P>,
+        k2: f64,
+        t3: Axis<T, P>,
+        k3: f64,
+    ) -> Tensor<T, P>
+    where
+        P: Plane<T>,
+    {
+        let (x1, y1, z1) = (t1.x * k1, t1.y * k1, t1.z * k1);
+        let (x2, y2, z2) = (t2.x * k2, t2.y * k2, t2.z * k2);
+        let (x3, y3, z3) = (t3.x * k3, t3.y * k3, t3.z * k3);
+        Sym3 {
+            xx: x3 * t3.x + (x2 * t2.x + x1 * t1.x),
+            yx: y3 * t3.x + (y2 * t2.x + y1 * t1.x),
+            yy: y3 * t3.y + (y2 * t2.y + y1 * t1.y),
+            zx: z3 * t3.x + (z2 * t2.x + z1 * t1.x),
+            zy: z3 * t3.y + (z2 * t2.y + z1 * t1.y),
+            zz: z3 * t3.z + (z2 * t2.z + z1 * t1.z),
+        }
+    }
+
+    /// M v for v in the plane.
+    #[inline]
+    fn mul_flat<T: Scalar3<O<T, P>, I<T, P>, C<T, P>>>(
+        m: &Tensor<T, P>,
+        v: Flat<T, P>,
+    ) -> Flat<T, P>
+    where
+        P: Plane<T>,
+    {
+        let s = m;
+        Vector::new(
+            s.xx * v.x + s.yx * v.y + s.zx * v.z,
+            s.yx * v.x + s.yy * v.y + s.zy * v.z,
+            s.zx * v.x + s.zy * v.y + v.z * s.zz,
+        )
+    }
+
+    /// M v for v normal to the plane.
+    #[inline]
+    fn mul_normal<T: Scalar3<O<T, P>, I<T, P>, C<T, P>>>(
+        m: &Tensor<T, P>,
+        v: Normal<T, P>,
+    ) -> Normal<T, P>
+    where
+        P: Plane<T>,
+    {
+        let s = m;
+        Vector::new(
+            s.xx * v.x + s.yx * v.y + s.zx * v.z,
+            s.yx * v.x + s.yy * v.y + s.zy * v.z,
+            s.zx * v.x + s.zy * v.y + v.z * s.zz,
+        )
+    }
+
+    /// The rows of M hat(d): (m_i x d)^T, m_i the rows of M.
+    #[inline]
+    #[allow(clippy::type_complexity)]
+    fn rows_cross<T: Scalar3<O<T, P>, I<T, P>, C<T, P>>>(
+        m: &Tensor<T, P>,
+        d: Flat<T, P>,
+    ) -> (Normal<T, P>, Normal<T, P>, Flat<T, P>)
+    where
+        P: Plane<T>,
+    {
+        let s = m;
+        let row0 = Vector::new(s.xx, s.yx, s.zx);
+        let row1 = Vector::new(s.yx, s.yy, s.zy);
+        let row2 = Vector::new(
+            s.zy * d.z - d.y * s.zz,
+            d.x * s.zz - s.zx * d.z,
+            s.zx * d.y - s.zy * d.x,
+        );
+        (row0.cross(d), row1.cross(d), row2)
+    }
+}
+
+/// hat(d)^T Mc hat(d) = -hat(d) P from the rows `p` of P = Mc hat(d): its column j
+/// is (P e_j) x d.
+#[inline]
+fn hat_sandwich<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
+    p: (Normal<T, P>, Normal<T, P>, Flat<T, P>),
+    d: Flat<T, P>,
+) -> Sym3<T, O<T, P>, T> {
+    let (p0, p1, p2) = p;
+    let c0 = Vector::new(p0.x, p1.x, p2.x).cross(d);
+    let c1 = Vector::new(p0.y, p1.y, p2.y).cross(d);
+    let c2 = Vector::new(p0.z, p1.z, p2.z).cross(d);
+    Sym3 {
+        xx: c0.x,
+        yx: c0.y,
+        yy: c1.y,
+        zx: c0.z,
+        zy: c1.z,
+        zz: c2.z,
     }
 }
 
@@ -494,7 +584,7 @@ impl<T: Real> Dynamics<T> {
         let system = if planar {
             self.assemble_in_plane(&water, &nose, tail)
         } else {
-            self.assemble(&water, &nose, tail)
+            self.assemble::<Space>(&water, &nose, tail)
         };
         let q = solve_spd6(&system.m, &system.b).unwrap_or([T::cst(f64::NAN); 6]);
         let (acc, ang_acc) = (Vec3::new(q[0], q[1], q[2]), Vec3::new(q[3], q[4], q[5]));
@@ -613,99 +703,181 @@ impl<T: Real> Dynamics<T> {
     /// Mc = mu I + m_a2 t2 t2^T + m_a3 t3 t3^T (body and added mass), M is the sum over
     /// segments of [[Mc, -Mc hat(d)], [hat(d) Mc, hat(d)^T Mc hat(d) + R Jeff R^T]],
     /// Jeff = J + I_a e1 e1^T, plus M_a1 t1(0) t1(0)^T at the nose.
-    fn assemble(&mut self, water: &Water<T>, nose: &Nose<T>, tail: Vec3<T>) -> System<T> {
+    /// In the plane ([`InPlane`]) the same sums over the plane's known zeros; its
+    /// out-of-plane rows are decoupled ([`Plane::DECOUPLED`]) and take an identity.
+    fn assemble<P: Plane<T>>(
+        &mut self,
+        water: &Water<T>,
+        nose: &Nose<T>,
+        tail: Vec3<T>,
+    ) -> System<T>
+    where
+        T: Scalar3<O<T, P>, I<T, P>, C<T, P>>,
+    {
         let g = &self.geom;
         let weight = self.gravity;
-        let (mut lin, mut cross_block, mut ang) = (Sym3::zero(), [Vec3::zero(); 3], Sym3::zero());
-        let (mut b_lin, mut b_ang) = (Vec3::zero(), Vec3::zero());
+        let (zero, zero_off) = (T::zero(), <O<T, P>>::load(T::zero()));
+        let zero_c = P::constant(0.0);
+        let mut lin = Sym3 {
+            xx: zero,
+            yx: zero,
+            yy: zero,
+            zx: zero_off,
+            zy: zero_off,
+            zz: zero_c,
+        };
+        let mut ang = Sym3 {
+            xx: zero,
+            yx: zero,
+            yy: zero,
+            zx: zero_off,
+            zy: zero_off,
+            zz: zero,
+        };
+        let (flat_zero, normal_zero) = (
+            Flat::<T, P>::load(Vec3::zero()),
+            Normal::<T, P>::load(Vec3::zero()),
+        );
+        let mut cross_block = (normal_zero, normal_zero, flat_zero);
+        let (mut b_lin, mut b_ang) = (flat_zero, normal_zero);
+        let current_rate = Flat::<T, P>::load(water.current_rate);
         let w = &mut self.work;
         let cells = w.cells.iter().zip(&self.sections).zip(&mut w.loads);
         for (i, ((k, c), out)) in cells.enumerate() {
             let (mu, ma2, ma3, ia, j) = (c.mu, c.ma2, c.ma3, c.ia, c.j);
-            let r = &k.frame;
-            let (t1, t2, t3) = (r.c[0], r.c[1], r.c[2]);
+            let r = FrameRef::<T, P>::new(&k.frame);
+            let (v, spin) = (Flat::<T, P>::load(k.v), Normal::<T, P>::load(k.spin));
             let section_current_rate = if water.steady {
-                Vec3::zero()
+                None
             } else {
-                r.tr_mul_vec(water.current_rate)
+                Some(r.tr_mul_vec(current_rate))
             };
-            let reactive = fluid::reactive_loads(ma2, ma3, ia, k.v, k.spin, section_current_rate);
+            let reactive =
+                fluid::reactive_loads::<T, P>(ma2, ma3, ia, v, spin, section_current_rate);
             let viscous = self
                 .resistance
                 .cell_viscous_force(&self.friction, g, i, k.v);
-            let local = r.mul_vec(reactive.force + viscous);
+            let local = r.mul_vec(reactive.force + Flat::<T, P>::load(viscous));
             // The Froude-Krylov force of an accelerating current (spec-3d section 5).
             let fluid_force = if water.steady {
                 local
             } else {
-                local + water.current_rate * c.displaced
+                local + current_rate * c.displaced
             };
             let fluid_couple = r.mul_vec(reactive.couple);
-            let body_force = water.up * ((c.displaced - mu) * weight);
-            let body_couple = t3.cross(water.up) * (mu * weight * self.ballast_offset);
+            let body_force = P::off(|| water.up * ((c.displaced - mu) * weight));
+            let body_couple =
+                P::off(|| k.frame.c[2].cross(water.up) * (mu * weight * self.ballast_offset));
             // J w from the section components of w.
-            let jw = r.mul_vec(Vec3::new(k.spin.x * j[0], k.spin.y * j[1], k.spin.z * j[2]));
+            let jw = r.mul_vec(Vector::new(spin.x * j[0], spin.y * j[1], spin.z * j[2]));
+
             *out = CellLoads {
-                fluid_force,
-                fluid_couple,
-                body_force,
-                body_couple,
-                spin_momentum: jw,
+                fluid_force: fluid_force.store(),
+                fluid_couple: fluid_couple.store(),
+                body_force: body_force.store(),
+                body_couple: body_couple.store(),
+                spin_momentum: jw.store(),
             };
 
-            let mc = Sym3::identity(mu).plus_outer(t2, ma2).plus_outer(t3, ma3);
-            let jeff = Sym3::outer(t1, j[0] + ia)
-                .plus_outer(t2, j[1])
-                .plus_outer(t3, j[2]);
-            let d = k.point.d;
-            let load = fluid_force + body_force - mc.mul_vec(k.point.acc_free);
+            let (t1, t2, t3) = (r.t1(), r.t2(), r.t3());
+            let mc = Tensors::<P>::mass(mu, t2, ma2, t3, ma3);
+            let jeff = Tensors::<P>::inertia(t1, j[0] + ia, t2, j[1], t3, j[2]);
+            let d = Flat::<T, P>::load(k.point.d);
+            let load = fluid_force + body_force
+                - Tensors::<P>::mul_flat(&mc, Flat::<T, P>::load(k.point.acc_free));
             b_lin = b_lin + load;
             b_ang = b_ang + d.cross(load) + fluid_couple + body_couple
-                - jeff.mul_vec(k.spin_acc_free)
-                - k.w.cross(jw);
-            // Rows of Mc hat(d): (m_i x d)^T, m_i the rows of Mc.
-            let p = [mc.row(0).cross(d), mc.row(1).cross(d), mc.row(2).cross(d)];
-            for (acc, row) in cross_block.iter_mut().zip(&p) {
-                *acc = *acc + *row;
-            }
+                - Tensors::<P>::mul_normal(&jeff, Normal::<T, P>::load(k.spin_acc_free))
+                - Normal::<T, P>::load(k.w).cross(jw);
+            let p = Tensors::<P>::rows_cross(&mc, d);
+            cross_block = (
+                cross_block.0 + p.0,
+                cross_block.1 + p.1,
+                cross_block.2 + p.2,
+            );
             lin = lin + mc;
-            ang = ang + jeff + Sym3::hat_sandwich(&p, d);
+            ang = ang + jeff + hat_sandwich::<T, P>(p, d);
         }
-        self.finish_system(lin, cross_block, ang, b_lin, b_ang, nose, tail)
+        self.finish_system::<P>(lin, cross_block, ang, b_lin, b_ang, nose, tail)
+    }
+
+    /// [`Self::assemble`] in the plane, out of line: inlined into
+    /// `evaluate_kinematics` it cost 1.3 % more instructions per plain right-hand side
+    /// of the planar gait (callgrind, `dd_count`), while the general one is cheaper
+    /// inlined.
+    #[inline(never)]
+    fn assemble_in_plane(&mut self, water: &Water<T>, nose: &Nose<T>, tail: Vec3<T>) -> System<T> {
+        self.assemble::<InPlane>(water, nose, tail)
     }
 
     /// The 6x6 system from its blocks (sums over the segments, before the factor h),
     /// with the nose's point mass and loads and the tail force.
-    #[allow(clippy::too_many_arguments)]
-    fn finish_system(
+    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
+    fn finish_system<P: Plane<T>>(
         &self,
-        lin: Sym3<T>,
-        cross_block: [Vec3<T>; 3],
-        ang: Sym3<T>,
-        b_lin: Vec3<T>,
-        b_ang: Vec3<T>,
+        lin: Tensor<T, P>,
+        cross_block: (Normal<T, P>, Normal<T, P>, Flat<T, P>),
+        ang: Sym3<T, O<T, P>, T>,
+        b_lin: Flat<T, P>,
+        b_ang: Normal<T, P>,
         nose: &Nose<T>,
         tail: Vec3<T>,
-    ) -> System<T> {
+    ) -> System<T>
+    where
+        T: Scalar3<O<T, P>, I<T, P>, C<T, P>>,
+    {
         let h = self.geom.h;
         let mut sys = System::zero();
-        for i in 0..3 {
-            for j in 0..=i {
-                sys.m[i][j] = lin.at(i, j) * h;
-                sys.m[i + 3][j + 3] = ang.at(i, j) * h;
+        let m = &mut sys.m;
+        // The out-of-plane block (rows and columns 2 to 4) of a decoupled plane: an
+        // identity in place of its entries.
+        let block = |x: T, diagonal: bool| {
+            if P::DECOUPLED {
+                T::cst(if diagonal { 1.0 } else { 0.0 })
+            } else {
+                x
             }
-            // M_{alpha, A} = hat(d) Mc = -(Mc hat(d))^T: row i is minus column i of the rows.
-            for (j, row) in cross_block.iter().enumerate() {
-                sys.m[i + 3][j] = -(row.to_array()[i] * h);
-            }
-        }
+        };
+        m[0][0] = lin.xx * h;
+        m[1][0] = lin.yx * h;
+        m[1][1] = lin.yy * h;
+        m[2][0] = (lin.zx * h).stored();
+        m[2][1] = (lin.zy * h).stored();
+        m[2][2] = block(P::real(lin.zz * h), true);
+        m[3][3] = block(ang.xx * h, true);
+        m[4][3] = block(ang.yx * h, false);
+        m[4][4] = block(ang.yy * h, true);
+        m[5][3] = (ang.zx * h).stored();
+        m[5][4] = (ang.zy * h).stored();
+        m[5][5] = ang.zz * h;
+        // M_{alpha, A} = hat(d) Mc = -(Mc hat(d))^T: row 3 + i is minus component i
+        // of the rows.
+        let (p0, p1, p2) = cross_block;
+        m[3][0] = (-(p0.x * h)).stored();
+        m[4][0] = (-(p0.y * h)).stored();
+        m[5][0] = -(p0.z * h);
+        m[3][1] = (-(p1.x * h)).stored();
+        m[4][1] = (-(p1.y * h)).stored();
+        m[5][1] = -(p1.z * h);
+        m[3][2] = block(-(p2.x * h), false);
+        m[4][2] = block(-(p2.y * h), false);
+        m[5][2] = (-(p2.z * h)).stored();
         // Head axial added mass M_a1 t1(0) t1(0)^T; t1(0) = e1 in the head frame.
         let ma1 = self.geom.ma1_head;
-        sys.m[0][0] = sys.m[0][0] + ma1;
-        let lin = b_lin * h + tail + Vec3::new(self.nose_free_load(nose), T::zero(), T::zero());
-        let tail_arm = self.work.nodes[self.geom.cells].d;
+        m[0][0] = m[0][0] + ma1;
+        let zero = <O<T, P>>::load(T::zero());
+        let tail = Flat::<T, P>::load(tail);
+        let lin = b_lin * h + tail + Vector::new(self.nose_free_load(nose), zero, zero);
+        let tail_arm = Flat::<T, P>::load(self.work.nodes[self.geom.cells].d);
         let ang = b_ang * h + tail_arm.cross(tail);
-        sys.b = [lin.x, lin.y, lin.z, ang.x, ang.y, ang.z];
+        sys.b = [
+            lin.x,
+            lin.y,
+            lin.z.stored(),
+            ang.x.stored(),
+            ang.y.stored(),
+            ang.z,
+        ];
         sys
     }
 

@@ -4,6 +4,7 @@
 //! the parts that depend on the head's acceleration q'' are left to `dynamics`,
 //! which needs them as added mass.
 use super::geometry::Geometry;
+use super::math::known::{Cross, Flat, I, Normal, O, Plane, Scalar, Vector, Zero};
 use super::math::{Real, Vec3};
 use super::params::{FluidParams, HydroParams};
 
@@ -204,39 +205,46 @@ impl Friction {
 /// which `dynamics` keeps with the accelerations, and without the added
 /// inertia -I_a (dw/dt . t1) t1 of the couple.
 #[derive(Clone, Copy, Debug)]
-pub struct ReactiveLoads<T: Real> {
-    /// N/m.
-    pub force: Vec3<T>,
-    /// N m/m.
-    pub couple: Vec3<T>,
+pub struct ReactiveLoads<T: Real, P: Plane<T>> {
+    /// N/m: in the plane for a body in it.
+    pub force: Flat<T, P>,
+    /// N m/m: along e3 for a body in its plane.
+    pub couple: Normal<T, P>,
 }
 
 /// `v`: velocity relative to the water, `spin`: angular velocity and `current_rate`:
-/// dU_c/dt, all in section components; `ma2`, `ma3`, `ia`: the section's added
-/// masses and added roll inertia.
+/// dU_c/dt (None for a steady current: no term), all in section components; `ma2`,
+/// `ma3`, `ia`: the section's added masses and added roll inertia.
 ///
 /// With p = m_a2 v2 t2 + m_a3 v3 t3 and dv_i/dt = (r'' - dU_c/dt).t_i + (v x w)_i:
 /// f_r = -[m_a2 (dv2/dt) t2 + m_a3 (dv3/dt) t3 + w x p] and
 /// c_r = -(r' - U_c) x p - I_a (dw/dt . t1) t1 - I_a w1 (w x t1).
 #[inline]
-pub fn reactive_loads<T: Real>(
+pub fn reactive_loads<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
     ma2: f64,
     ma3: f64,
     ia: f64,
-    v: Vec3<T>,
-    spin: Vec3<T>,
-    current_rate: Vec3<T>,
-) -> ReactiveLoads<T> {
+    v: Flat<T, P>,
+    spin: Normal<T, P>,
+    current_rate: Option<Flat<T, P>>,
+) -> ReactiveLoads<T, P> {
     let g = v.cross(spin);
     // p = (0, p2, p3) and the rate part's first component is 0 too.
     let (p2, p3) = (v.y * ma2, v.z * ma3);
-    let (rate2, rate3) = ((g.y - current_rate.y) * ma2, (g.z - current_rate.z) * ma3);
-    let w_cross_p = spin.cross_transverse(p2, p3);
+    let (rate2, rate3) = match current_rate {
+        None => (g.y * ma2, g.z * ma3),
+        Some(u) => ((g.y - u.y) * ma2, (g.z - u.z) * ma3),
+    };
+    let p = Vector::new(Zero, p2, p3);
+    let w_cross_p = spin.cross(p);
     let roll = spin.x * ia;
+    let force: Flat<T, P> = -Vector::new(w_cross_p.x, rate2 + w_cross_p.y, rate3 + w_cross_p.z);
+    let roll_couple: Vector<Zero, O<T, P>, O<T, P>> =
+        Vector::new(Zero, spin.z * roll, -(spin.y * roll));
+    let moment: Normal<T, P> = -(v.cross(p));
     ReactiveLoads {
-        force: -Vec3::new(w_cross_p.x, rate2 + w_cross_p.y, rate3 + w_cross_p.z),
-        couple: -(v.cross_transverse(p2, p3))
-            - Vec3::new(T::zero(), spin.z * roll, -(spin.y * roll)),
+        force,
+        couple: moment - roll_couple,
     }
 }
 

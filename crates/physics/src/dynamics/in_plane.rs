@@ -1,42 +1,19 @@
-//! The balance of spec-3d sections 5 to 8 for a body that stays in its plane: a
-//! planar shape ([`Shape::is_planar`](crate::kinematics::Shape::is_planar)) whose
-//! head moves in that plane, in still or plane-bound water, with no net weight out
-//! of it ([`Dynamics::stays_in_plane`]). Every vector then has no third head-frame
+//! When a body stays in its plane: a planar shape
+//! ([`Shape::is_planar`](crate::kinematics::Shape::is_planar)) whose head moves in
+//! that plane, in still or plane-bound water, with no net weight out of it
+//! ([`Dynamics::stays_in_plane`]). Every vector then has no third head-frame
 //! component, every section frame is [t1 t2 e3] and every spin, couple and moment
-//! lies along e3.
-//!
-//! The kinematics, the loads' sweep, the completion of the loads and the kinetic
-//! energy take their general formulas over the plane's known zeros
-//! (`math::known`). The assembly of the 6x6 system below is still a second copy:
-//! the general loop without its products by those zeros and ones, giving the same
-//! values (`fluid::reactive_loads` with v3 = 0 and the spin along t3 among them)
-//! up to the sign of an exact zero (a test compares them with the general forms
-//! bit for bit). It is kept because the general assembly over the plane's zeros
-//! does not reduce to it: the roll and pitch rows of the angular block (and their
-//! coupling to heave) are not zero in the plane, only decoupled from the in-plane
-//! rows, and the plane replaces that block by an identity. Sharing it would take,
-//! besides that override, an f64 kind for the diagonals that are constants in the
-//! plane (mu in the mass tensor, j3 in the angular one: the in-plane bits and counts
-//! are those of their f64 sums, not of a dual constant's) and a known-zero kind for
-//! a steady current's rate. The out-of-plane
-//! accelerations are exactly zero, so the 6x6 system keeps its general solve with
-//! that identity: the Cholesky factors of the in-plane rows are the same numbers
-//! either way, since their coupling to that block is zero.
+//! lies along e3, and the evaluation takes its general formulas with those
+//! components known to be zero at compile time ([`InPlane`](crate::math::known::InPlane)):
+//! the kinematics, the fluid loads, the 6x6 system, the completion of the loads, the
+//! sweep, P_act and the kinetic energy. The out-of-plane rows of the system are then
+//! decoupled from the in-plane ones with a zero right-hand side, so their
+//! accelerations are exactly zero; the solve keeps its general form with an
+//! identity in their place, and the Cholesky factors of the in-plane rows are the
+//! same numbers either way. The tests below compare the two instantiations (as
+//! numbers: up to the sign of an exact zero) over f64 and dual numbers.
 use super::super::math::{Real, Vec3};
-use super::{CellLoads, Dynamics, Nose, System, Water};
-
-/// The in-plane entries of the system's sums over the segments, before the factor h.
-struct PlaneBlocks<T: Real> {
-    /// The sum of Mc: (xx, yx, yy), kg/m.
-    lin: [T; 3],
-    /// The third components of the rows x and y of the sum of Mc hat(d), kg.
-    cross_z: [T; 2],
-    /// The angular block's zz entry, kg m.
-    ang_zz: T,
-    /// b's linear (x, y) and angular (z) rows, N/m and N.
-    b_lin: [T; 2],
-    b_ang_z: T,
-}
+use super::{Dynamics, Water};
 
 impl<T: Real> Dynamics<T> {
     /// Whether this evaluation may take the in-plane forms: the shape is planar and
@@ -54,104 +31,6 @@ impl<T: Real> Dynamics<T> {
             && water.current_rate.z.is_zero()
             && (self.gravity == 0.0
                 || (self.neutral && water.up.x.is_zero() && water.up.y.is_zero()))
-    }
-
-    /// [`Self::assemble`] in the plane: the rows and columns of V0_x, V0_y and w0_z
-    /// (a second copy of the assembly; the module's documentation says why).
-    pub(super) fn assemble_in_plane(
-        &mut self,
-        water: &Water<T>,
-        nose: &Nose<T>,
-        tail: Vec3<T>,
-    ) -> System<T> {
-        let zero = T::zero();
-        let g = &self.geom;
-        let mut sum = PlaneBlocks {
-            lin: [zero; 3],
-            cross_z: [zero; 2],
-            ang_zz: zero,
-            b_lin: [zero; 2],
-            b_ang_z: zero,
-        };
-        let w = &mut self.work;
-        let cells = w.cells.iter().zip(&self.sections).zip(&mut w.loads);
-        for (i, ((k, c), out)) in cells.enumerate() {
-            let (t1, t2) = (k.frame.c[0], k.frame.c[1]);
-            let (v1, v2, spin) = (k.v.x, k.v.y, k.spin.z);
-            // fluid::reactive_loads with v3 = 0 and the spin along t3: p = (0, p2, 0).
-            let p2 = v2 * c.ma2;
-            let g_y = -(v1 * spin);
-            let rate2 = if water.steady {
-                g_y * c.ma2
-            } else {
-                let cr = water.current_rate;
-                (g_y - (t2.x * cr.x + t2.y * cr.y)) * c.ma2
-            };
-            let viscous =
-                self.resistance
-                    .cell_viscous_force(&self.friction, g, i, Vec3::new(v1, v2, zero));
-            let (f1, f2) = (spin * p2 + viscous.x, -rate2 + viscous.y);
-            let mut force = [t1.x * f1 + t2.x * f2, t1.y * f1 + t2.y * f2];
-            if !water.steady {
-                // The Froude-Krylov force of an accelerating current (spec-3d section 5).
-                let cr = water.current_rate;
-                force = [force[0] + cr.x * c.displaced, force[1] + cr.y * c.displaced];
-            }
-            let couple = -(v1 * p2);
-            let spin_momentum = spin * c.j[2];
-            *out = CellLoads {
-                fluid_force: Vec3::new(force[0], force[1], zero),
-                fluid_couple: Vec3::new(zero, zero, couple),
-                body_force: Vec3::zero(),
-                body_couple: Vec3::zero(),
-                spin_momentum: Vec3::new(zero, zero, spin_momentum),
-            };
-
-            // Mc = mu I + m_a2 t2 t2^T + m_a3 e3 e3^T in the plane.
-            let (x, y) = (t2.x * c.ma2, t2.y * c.ma2);
-            let mc = [x * t2.x + c.mu, y * t2.x, y * t2.y + c.mu];
-            let (d, a) = (k.point.d, k.point.acc_free);
-            let load = [
-                force[0] - (mc[0] * a.x + mc[1] * a.y),
-                force[1] - (mc[1] * a.x + mc[2] * a.y),
-            ];
-            sum.b_lin = [sum.b_lin[0] + load[0], sum.b_lin[1] + load[1]];
-            sum.b_ang_z =
-                sum.b_ang_z + (d.x * load[1] - d.y * load[0]) + couple - k.spin_acc_free.z * c.j[2];
-            // The third components of the rows of Mc hat(d).
-            let p = [mc[0] * d.y - mc[1] * d.x, mc[1] * d.y - mc[2] * d.x];
-            sum.cross_z = [sum.cross_z[0] + p[0], sum.cross_z[1] + p[1]];
-            sum.lin = std::array::from_fn(|e| sum.lin[e] + mc[e]);
-            sum.ang_zz = sum.ang_zz + c.j[2] + (p[0] * d.y - p[1] * d.x);
-        }
-        self.finish_system_in_plane(sum, nose, tail)
-    }
-
-    /// [`Self::finish_system`] in the plane, with an identity in place of the
-    /// out-of-plane block.
-    fn finish_system_in_plane(
-        &self,
-        sum: PlaneBlocks<T>,
-        nose: &Nose<T>,
-        tail: Vec3<T>,
-    ) -> System<T> {
-        let h = self.geom.h;
-        let mut sys = System::zero();
-        for i in 2..5 {
-            sys.m[i][i] = T::cst(1.0);
-        }
-        let ma1 = self.geom.ma1_head;
-        sys.m[0][0] = sum.lin[0] * h + ma1;
-        sys.m[1][0] = sum.lin[1] * h;
-        sys.m[1][1] = sum.lin[2] * h;
-        sys.m[5][0] = -(sum.cross_z[0] * h);
-        sys.m[5][1] = -(sum.cross_z[1] * h);
-        sys.m[5][5] = sum.ang_zz * h;
-        let tail_arm = self.work.nodes[self.geom.cells].d;
-        sys.b[0] = sum.b_lin[0] * h + tail.x + self.nose_free_load(nose);
-        sys.b[1] = sum.b_lin[1] * h + tail.y;
-        sys.b[5] = sum.b_ang_z * h + (tail_arm.x * tail.y - tail_arm.y * tail.x);
-        sys
     }
 }
 

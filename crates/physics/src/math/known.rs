@@ -190,9 +190,37 @@ impl<T: Real> Unit<T> for One {}
 /// Where a body lies: [`Space`] or [`InPlane`], the kinds of its components.
 pub trait Plane<T: Real>: Copy + 'static {
     /// A component out of the plane.
-    type O: Off<T> + Mul<Self::I, Output = Self::O> + Add<Self::I, Output = Self::I>;
+    type O: Off<T>
+        + Mul<Self::I, Output = Self::O>
+        + Add<Self::I, Output = Self::I>
+        + Add<Self::C, Output = Self::C>
+        + Mul<Self::C, Output = Self::O>;
     /// t3's third component.
-    type I: Unit<T> + Mul<Self::O, Output = Self::O> + Sub<Self::O, Output = Self::I>;
+    type I: Unit<T>
+        + Mul<Self::O, Output = Self::O>
+        + Sub<Self::O, Output = Self::I>
+        + Mul<f64, Output = Self::C>;
+    /// A sum of constants and of t3's third component: a scalar in space, an f64 in
+    /// the plane (the mass tensor's mu + m_a3 and the inertia's j3 along e3).
+    type C: Copy
+        + Debug
+        + Mul<f64, Output = Self::C>
+        + Add<Output = Self::C>
+        + Add<Self::O, Output = Self::C>
+        + Mul<Self::I, Output = Self::C>
+        + Mul<Self::O, Output = Self::O>;
+    /// The out-of-plane rows of the Newton-Euler system are decoupled from the
+    /// in-plane ones (their couplings are known zeros) and have a zero right-hand
+    /// side: their accelerations are zero whatever that block is.
+    const DECOUPLED: bool;
+
+    /// The constant x of kind C.
+    fn constant(x: f64) -> Self::C;
+    /// A value of kind C as a scalar.
+    fn real(c: Self::C) -> T;
+    /// A vector out of the plane and zero for a body that stays in it (the net
+    /// weight's loads): computed in space only.
+    fn off(f: impl FnOnce() -> Vec3<T>) -> Vector<Self::O, Self::O, Self::O>;
 }
 
 /// The general forms: every component is a scalar.
@@ -206,11 +234,42 @@ pub struct InPlane;
 impl<T: Real> Plane<T> for Space {
     type O = T;
     type I = T;
+    type C = T;
+    const DECOUPLED: bool = false;
+
+    #[inline]
+    fn constant(x: f64) -> T {
+        T::cst(x)
+    }
+    #[inline]
+    fn real(c: T) -> T {
+        c
+    }
+    #[inline]
+    fn off(f: impl FnOnce() -> Vec3<T>) -> Vector<T, T, T> {
+        let v = f();
+        Vector::new(v.x, v.y, v.z)
+    }
 }
 
 impl<T: Real> Plane<T> for InPlane {
     type O = Zero;
     type I = One;
+    type C = f64;
+    const DECOUPLED: bool = true;
+
+    #[inline]
+    fn constant(x: f64) -> f64 {
+        x
+    }
+    #[inline]
+    fn real(c: f64) -> T {
+        T::cst(c)
+    }
+    #[inline]
+    fn off(_: impl FnOnce() -> Vec3<T>) -> Vector<Zero, Zero, Zero> {
+        Vector::new(Zero, Zero, Zero)
+    }
 }
 
 /// The operations of a scalar T with the kinds of a plane, as one bound.
@@ -224,6 +283,16 @@ impl<T, O, I> Scalar<O, I> for T where
 {
 }
 
+/// [`Scalar`] with the plane's constants.
+pub trait Scalar3<O, I, C>: Scalar<O, I> + Add<C, Output = Self> + Mul<C, Output = Self> {}
+
+impl<T, O, I, C> Scalar3<O, I, C> for T where
+    T: Scalar<O, I> + Add<C, Output = T> + Mul<C, Output = T>
+{
+}
+
+/// The constant kind of plane P over T.
+pub type C<T, P> = <P as Plane<T>>::C;
 /// The out-of-plane kind of plane P over T.
 pub type O<T, P> = <P as Plane<T>>::O;
 /// The kind of t3's third component in plane P over T.
@@ -348,7 +417,7 @@ impl<T: Real, P: Plane<T>> Frame<T, P> {
 }
 
 /// t3's kinds.
-type Axis<T, P> = Vector<O<T, P>, O<T, P>, I<T, P>>;
+pub type Axis<T, P> = Vector<O<T, P>, O<T, P>, I<T, P>>;
 type Scaled<V, A> = <V as Mul<A>>::Output;
 type Summed<A, B> = <A as Add<B>>::Output;
 type Dotted<V, W> = <V as Dot<W>>::Output;
