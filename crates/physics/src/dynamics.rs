@@ -590,7 +590,7 @@ impl<T: Real> Dynamics<T> {
         let (acc, ang_acc) = (Vec3::new(q[0], q[1], q[2]), Vec3::new(q[3], q[4], q[5]));
         let nose_force = self.nose_force(&nose, acc);
         let [fluid, gravity, kinetic] = if planar {
-            self.complete_loads::<InPlane>(acc, ang_acc, &water)
+            self.complete_loads_in_plane(acc, ang_acc, &water)
         } else {
             self.complete_loads::<Space>(acc, ang_acc, &water)
         };
@@ -890,10 +890,7 @@ impl<T: Real> Dynamics<T> {
     /// and the powers they make (spec-3d section 8): P_f over the fluid loads
     /// relative to the water (without the point loads, added by the caller), P_g,
     /// and dKE/dt. In the plane ([`InPlane`]) the weight's loads are known zeros
-    /// (`in_plane`: no net weight), so P_g is zero. Kept out of line: inlined into
-    /// `evaluate_kinematics` it cost 2.6 % more instructions per plain right-hand
-    /// side of the helix (callgrind, docs/speed-baseline.md's `dd_count`).
-    #[inline(never)]
+    /// (`in_plane`: no net weight), so P_g is zero.
     fn complete_loads<P: Plane<T>>(
         &mut self,
         acc: Vec3<T>,
@@ -940,6 +937,17 @@ impl<T: Real> Dynamics<T> {
         }
         let h = self.geom.h;
         [fluid * h, (gravity * h).stored(), kinetic * h]
+    }
+
+    /// [`Self::complete_loads`] in the plane, out of line (measured).
+    #[inline(never)]
+    fn complete_loads_in_plane(
+        &mut self,
+        acc: Vec3<T>,
+        ang_acc: Vec3<T>,
+        water: &Water<T>,
+    ) -> [T; 3] {
+        self.complete_loads::<InPlane>(acc, ang_acc, water)
     }
 
     /// P_f = -[integral (f.(r' - U_c) + c.w) + F_rT.(r'(L) - U_c) + (F_rH + F_vH).(r'(0) - U_c)]
