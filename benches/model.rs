@@ -1,6 +1,6 @@
-//! Speed of the model alone (issue 9: the targets in docs/speed-baseline.md), the
+//! Speed of the model alone (the targets in docs/speed-baseline.md), the
 //! cost of one right-hand-side evaluation against N, and that of one directional
-//! derivative (issue 11: at most 3 right-hand sides; examples/dd_count.rs counts the
+//! derivative (the target: at most 3 right-hand sides; examples/dd_count.rs counts the
 //! same in instructions).
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;

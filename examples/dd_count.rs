@@ -1,4 +1,4 @@
-//! The cost of a directional derivative in right-hand sides (issue 11: at most 3),
+//! The cost of a directional derivative in right-hand sides (the target: at most 3),
 //! counted in instructions by callgrind so that the machine's load does not matter
 //! (docs/speed-baseline.md):
 //!

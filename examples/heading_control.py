@@ -50,7 +50,7 @@ PHASE_MARGIN = 60.0  # degrees
 TI_OVER_CROSSOVER = 10.0  # integral time = TI_OVER_CROSSOVER / crossover frequency
 TOLERANCE_DEG = 5.0  # settled: within this of the set-point from then on
 
-# (start time s, set-point degrees): the profile of the issue, 0 then +90 then -45.
+# (start time s, set-point degrees): the set-point profile, 0 then +90 then -45.
 PROFILE = [(0.0, 0.0), (6.0, 90.0), (20.0, -45.0)]
 STOP_TIME = 34.0
 

@@ -2,7 +2,7 @@
 the FMU's documentation/index.html by fmu-build), all through the packaged FMU:
 
 - body_shape.png     planform, side view and sections of the default body (the
-                     geometry of model-spec section 2 with the FMU's parameter start values),
+                     geometry of docs/model.md §2 with the FMU's parameter start values),
 - example_plot.png   the documentation's fmpy example: path, forward speed and heading,
 - path.png           head and tail-tip paths of that example,
 - heading_control.png  the closed loop of examples/heading_control.py,
@@ -94,7 +94,7 @@ def body_shape(fmu: str, path: Path) -> None:
         ax.set_ylim(-0.07, 0.07)
         ax.set_title(f"section at X = {xs:.2f} m", fontsize=8)
         ax.tick_params(labelsize=7)
-    fig.text(0.5, 0.02, "elliptic sections: width 2a in the plane, height 2b (model-spec section 2)",
+    fig.text(0.5, 0.02, "elliptic sections: width 2a in the plane, height 2b (docs/model.md section 2)",
              ha="center", fontsize=8)
     _save(fig, path)
 

@@ -4,7 +4,7 @@ The same design cycle as `eel optimize` (paper section 3.1), but with the model
 driven as any FMI 2.0 master drives EelSwimmer.fmu: for each design
 D = (A, alpha, lambda, T) of gait law 1, a fresh instance starts straight at a
 warm-start speed, is stepped half a period at a time until the cycle mean speed
-changes by less than 0.1 % between consecutive cycles (model spec section 8),
+changes by less than 0.1 % between consecutive cycles (docs/model.md §8),
 and the last cycle's eta_f is the merit. A failed step or an unconverged gait is
 infeasible (+inf to the minimiser), never a normal value.
 

@@ -1,5 +1,5 @@
 //! The two gaits of the paper's table 1 on the default body, swum until the
-//! cycle mean speed changes by less than 0.1 % between cycles (spec section 8),
+//! cycle mean speed changes by less than 0.1 % between cycles (docs/model.md §8),
 //! then 40 more cycles: `cargo run --release --example paper_gaits`.
 use eelswimmer::model::StabilityCriterion;
 use eelswimmer::{GaitInputs, Params, Swimmer};

@@ -17,7 +17,7 @@ def write(name, comment, rows):
 
 
 def paper_default():
-    """model-spec.md section 2: half-ellipsoid head (l_h = 0.1, a_h = 0.04,
+    """docs/model.md §2: half-ellipsoid head (l_h = 0.1, a_h = 0.04,
     b_h = 0.06), then a linear taper to a_t = 0.01, b_t = 0.04 at the tail."""
     lh, ah, bh, at, bt = 0.10, 0.04, 0.06, 0.01, 0.04
     rows = []
@@ -57,7 +57,7 @@ def anguilliform():
 write(
     "paper_default",
     [
-        "paper_default: the default parametric body of docs/model-spec.md section 2",
+        "paper_default: the default parametric body of docs/model.md section 2",
         "as a table (L = 1: half-ellipsoid head l_h = 0.1, a_h = 0.04, b_h = 0.06, then a",
         "linear taper to a_t = 0.01, b_t = 0.04). The head is sampled at",
         "X = l_h (1 - cos theta), theta = k pi/32, where the ellipse is exact; the taper",

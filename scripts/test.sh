@@ -16,10 +16,13 @@
 #   6. the other platforms' libraries under wine and qemu, compared bit for bit with
 #      linux64 (tests/cross/run.sh),
 #   7. a second clone of HEAD builds byte-identical FMUs (tests/reproducible/run.sh).
+# First of all, no comment may cite a document outside the repository or an issue number
+# (scripts/rewrite-citations.py --check; without --check it rewrites them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 started=$SECONDS
 
+python3 scripts/rewrite-citations.py --check
 scripts/install-cross-tools.sh
 cargo run --release -p fmu-build
 cargo test --workspace --release

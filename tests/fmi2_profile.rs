@@ -1,4 +1,4 @@
-//! `body.profile` through the FMI 2 C API of the packaged FMU (issue 12 item 1):
+//! `body.profile` through the FMI 2 C API of the packaged FMU (docs/model.md §2.4):
 //! the String round trip (set, get, FMU state save, restore and serialisation),
 //! a shipped profile found through fmuResourceLocation, bad tables refused at
 //! fmi2ExitInitializationMode with the file, the line and the problem, and the

@@ -1,6 +1,6 @@
 //! Pins the planar swimmer: four runs of the packaged FMU through the FMI 2.0 C API
 //! are compared with CSV fixtures recorded from the planar core before the 3-D core
-//! replaced it (model-spec-3d.md section 9, check 1 "planar reduction").
+//! replaced it (docs/model.md §3-D 9.1 "planar reduction").
 //!
 //! Each case runs 10 s in 0.05 s communication steps at `solver.rel_tol` = 1e-14 and
 //! `solver.abs_tol` = 1e-16 (the declared minima); a fixture holds the time and every output at each of the

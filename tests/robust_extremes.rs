@@ -1,4 +1,4 @@
-//! Numerical extremes (issue 5, item 3): inputs at and beyond their bounds,
+//! Numerical extremes: inputs at and beyond their bounds,
 //! abrupt input steps, tiny and huge communication steps, an hour of
 //! swimming. The model either computes finite, physically sane results (the
 //! energy balance P_act = dKE/dt + P_f, exact to round-off in this

@@ -1,4 +1,4 @@
-//! Load (issue 5, item 4): 64 instances in 8 threads for 60 simulated seconds
+//! Load: 64 instances in 8 threads for 60 simulated seconds
 //! each give, bit for bit, the results of a single instance, and memory does
 //! not grow from the first 32 instances to the next 32.
 mod robust_common;

@@ -1,5 +1,5 @@
 //! 10 000 sequential instantiate/initialise/step/free cycles do not grow the
-//! resident memory (issue 5, item 4). Alone in its test binary, so no other
+//! resident memory. Alone in its test binary, so no other
 //! test allocates while RSS is measured.
 mod robust_common;
 

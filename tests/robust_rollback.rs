@@ -1,4 +1,4 @@
-//! Rollback under a retrying master (issue 5, item 5): at seeded random
+//! Rollback under a retrying master: at seeded random
 //! communication points the master stores the FMU state, steps, restores it
 //! and steps again, with the same step size (results must be bit-identical to
 //! the straight run) or with two half steps (results within integrator

@@ -292,7 +292,7 @@ impl CsvSink {
     }
 }
 
-/// The summary printed at the end: the last completed cycle (spec section 8) and the final pose.
+/// The summary printed at the end: the last completed cycle (docs/model.md §8) and the final pose.
 fn metrics_report(swimmer: &Swimmer, stop: f64) -> String {
     let o = swimmer.outputs();
     let length = swimmer.params().body.length;

@@ -1,4 +1,4 @@
-//! The .fmu archive (fmu-interface.md, "Archive"): a zip with fixed entry order,
+//! The .fmu archive (docs/fmu-interface.md §4): a zip with fixed entry order,
 //! timestamps and permissions, deflate, no ZIP64, so the same inputs give the same bytes.
 use std::io::{Cursor, Read, Write};
 

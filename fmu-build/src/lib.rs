@@ -1,4 +1,4 @@
-//! Builds and packages EelSwimmer.fmu (fmu-interface.md, "Archive") and runs it.
+//! Builds and packages EelSwimmer.fmu (docs/fmu-interface.md §4) and runs it.
 //!
 //! - [`cdylib`]: `cargo build --release -p eelswimmer --lib`.
 //! - [`archive`]: the reproducible zip.

@@ -1,4 +1,4 @@
-//! The shipped body profiles (issue 12 item 1): every `profiles/*.csv` of the
+//! The shipped body profiles (docs/model.md §2.4): every `profiles/*.csv` of the
 //! repository, packed as `resources/profiles/NAME.csv` in both archives, where
 //! the FMU finds a `body.profile` given by name (`eelswimmer::fmu::profiles`).
 //! Each file is checked by the model's own parser first, so a broken table

@@ -1,4 +1,4 @@
-//! The packaged .fmu: reproducible bytes, the archive layout of fmu-interface.md, and
+//! The packaged .fmu: reproducible bytes, the archive layout of docs/fmu-interface.md §4, and
 //! a modelDescription.xml that reads back equal to the variable table.
 use std::sync::OnceLock;
 

@@ -24,7 +24,7 @@ use eelswimmer::fmu::variables::{self as table, Variable};
 pub const GENERATION_TOOL: &str =
     concat!("EelSwimmer model-description ", env!("CARGO_PKG_VERSION"));
 
-/// The capability flags of `<CoSimulation>` (fmu-interface.md): the ones we claim are
+/// The capability flags of `<CoSimulation>` (docs/fmu-interface.md §3.1): the ones we claim are
 /// true, every other flag the FMI 2.0 schema defines is written as false. The
 /// directional derivatives are those of Model Exchange, at the communication point.
 pub const CAPABILITIES_TRUE: &[&str] = &[

@@ -79,7 +79,7 @@ fn every_output_is_listed_in_outputs_and_initial_unknowns_in_index_order() {
     let outputs: Vec<usize> = (1..=md.variables.len())
         .filter(|&i| md.variables[i - 1].causality == Causality::Output)
         .collect();
-    // 30 planar outputs and the 29 of the 3-D model (spec-3d section 10).
+    // 30 planar outputs and the 29 of the 3-D model (docs/model.md §3-D 10).
     assert_eq!(outputs.len(), 59);
     let listed: Vec<usize> = md.outputs.iter().map(|u| u.index).collect();
     assert_eq!(listed, outputs);

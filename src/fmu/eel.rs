@@ -177,8 +177,8 @@ const PHASE: usize = crate::model::dynamics::state::PHASE;
 const MAX_SAMPLES_PER_EVENT: i64 = 100 * crate::model::cycle::SAMPLES_PER_CYCLE;
 
 impl EelFmu {
-    /// The parameters with the table `body.profile` names loaded (spec section
-    /// 2 with issue 12's tabulated body); the message names what is wrong.
+    /// The parameters with the table `body.profile` names loaded (docs/model.md
+    /// §2 with the tabulated bodies of §2.4); the message names what is wrong.
     fn resolved_params(&self) -> Result<Params, String> {
         let mut params = self.params.clone();
         params.body.profile = profiles::resolve(&self.texts.body_profile, &self.resources)?;

@@ -1,4 +1,4 @@
-//! `body.profile` (issue 12 item 1): the String parameter's value resolved to a
+//! `body.profile` (docs/model.md §2.4): the String parameter's value resolved to a
 //! section table. Empty: the parametric body. A bare name (no path separator,
 //! no `.csv` ending): a profile shipped inside the FMU, read from
 //! `resources/profiles/NAME.csv` of the folder the importer unpacked (the

@@ -1,4 +1,4 @@
-//! The variable table of fmu-interface.md. Value references are unique across
+//! The variable table of docs/fmu-interface.md §2. Value references are unique across
 //! all types. Accessors read and write the model's plain structs, so the table
 //! is the only place that connects an FMI name to a model field. The parameters
 //! and outputs are rows here; the inputs, the continuous states and their

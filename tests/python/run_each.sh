@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs each tests/python/test_*.py in its own Python process (issue 10, item 5), so
+# Runs each tests/python/test_*.py in its own Python process, so
 # that the native libraries one file loads (FMI Library and libcosim through
 # libcosimpy, the pythonfmu controller FMU, fmpy's FMUs, EelSwimmer's library) are
 # finalised at that process's own exit, under

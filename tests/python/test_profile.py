@@ -1,4 +1,4 @@
-"""body.profile (issue 12 item 1) through fmpy: a shipped profile selected by
+"""body.profile (docs/model.md §2.4) through fmpy: a shipped profile selected by
 name swims, a table from a file gives the paper's default body back, and a bad
 file fails initialisation with fmi2Error and a message naming the file, the
 line and the problem."""

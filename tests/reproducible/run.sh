@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Two clones give byte-identical FMUs (issue 10): builds the FMUs of a second
+# Two clones give byte-identical FMUs (docs/fmu-interface.md §4.3): builds the FMUs of a second
 # clone of HEAD, at another path and with another target directory, and compares
 # them byte for byte with this checkout's target/fmu (built by step 1 of
 # scripts/test.sh). The clone lives at a path fixed for this checkout and its

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Memory check of the packaged FMU (issue 5, item 2): compiles driver.c,
+# Memory check of the packaged FMU: compiles driver.c,
 # extracts binaries/linux64/EelSwimmer.so from target/fmu/EelSwimmer.fmu and
 # runs the driver under valgrind memcheck, CYCLES (default 100) times through
 # instantiate, initialise, 1000 steps, get/set/serialise/deserialise state,

@@ -1,5 +1,5 @@
 //! The design variables D = {A, alpha, lambda, T} of gait law 1 (paper section 3.2,
-//! model spec section 3) and their bound box (paper table 1).
+//! docs/model.md §3) and their bound box (paper table 1).
 use serde::{Deserialize, Serialize};
 
 use eel_physics::GaitInputs;

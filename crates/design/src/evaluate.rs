@@ -1,5 +1,5 @@
 //! Step 2 of the paper's design cycle (section 3.1): simulate a gait until its
-//! cycle averages are stabilised (model spec section 8: the cycle mean speed
+//! cycle averages are stabilised (docs/model.md §8: the cycle mean speed
 //! changes by less than 0.1 % from one cycle to the next), then read v_bar,
 //! eta_f and St of the last cycle.
 use serde::{Deserialize, Serialize};
@@ -20,7 +20,7 @@ pub struct EvaluationSettings {
     /// paper's box (about 0.4 to 1.3 m/s), which cuts the tens of periods a start
     /// from rest needs to about 10 to 20.
     pub warm_start_speed: f64,
-    /// Stabilised when |v_bar(n) - v_bar(n-1)| <= tolerance * v_bar(n) (spec section 8: 0.1 %).
+    /// Stabilised when |v_bar(n) - v_bar(n-1)| <= tolerance * v_bar(n) (docs/model.md §8: 0.1 %).
     pub tolerance: f64,
     /// Cycles completed before the test may pass: the first contains the ramp-in of A.
     pub min_cycles: u64,

@@ -1,6 +1,6 @@
 //! Optimising the law of deformation (paper section 3): the design variables
 //! D = {A, alpha, lambda, T} of gait law 1 in a box, an evaluation that swims
-//! each gait until its cycle averages are stabilised (model spec section 8), a
+//! each gait until its cycle averages are stabilised (docs/model.md §8), a
 //! cost (eta_f by default), a real-coded genetic algorithm and a bounded
 //! Nelder-Mead simplex to finish, as in the paper.
 //!

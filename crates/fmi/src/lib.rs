@@ -34,7 +34,7 @@
 //!   the exported symbols, the calling-sequence table and the importer's
 //!   function pointers, so none of them can drift from the others.
 //!
-//! Decisions (fmu-interface.md, "Behaviour of the C API"):
+//! Decisions (docs/fmu-interface.md §5):
 //! - A refused call (illegal call sequence, NULL argument, bad value, bad step)
 //!   returns an error and changes nothing, the instance's state included, so the
 //!   importer may correct the call. A failure that leaves no usable model

@@ -1,4 +1,4 @@
-//! User-facing attitude angles of the head (spec-3d section 1): with n = -t1(0)
+//! User-facing attitude angles of the head (docs/model.md §3-D 1): with n = -t1(0)
 //! the nose direction, the nose frame (n, -t2, t3) = Rz(yaw) Ry(-pitch) Rx(roll),
 //! Z-Y-X angles; pitch = asin(n . e3) is positive nose up, roll positive right
 //! side down. Their rates follow from the head's angular velocity by the Z-Y-X

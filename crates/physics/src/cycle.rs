@@ -1,4 +1,4 @@
-//! Gait-cycle averages (spec section 8, spec-3d section 8): cycles run from one
+//! Gait-cycle averages (docs/model.md §8, §3-D 8): cycles run from one
 //! crossing of phi = 2 pi n to the next, located inside the integrator step by
 //! the dense output. The tail tip is sampled at fixed phase intervals for the
 //! Strouhal number. Speeds, efficiency and Strouhal number describe the motion
@@ -99,7 +99,7 @@ const LEVEL: f64 = TAU / SAMPLES_PER_CYCLE as f64;
 
 /// A sampling level crossed less than `CROSSING_TOLERANCE * max(|t|, h)` after the
 /// end t of an advance of length h is taken at t: the tolerance within which the
-/// FMU treats two times as the same communication point (fmu-interface.md), so
+/// FMU treats two times as the same communication point (docs/fmu-interface.md §5.6), so
 /// that masters forming t in different roundings (12 * 0.7 = 8.399999999999999 or
 /// 0.7 + ... + 0.7 = 8.4) all count a cycle that ends on t at t.
 pub const CROSSING_TOLERANCE: f64 = 1e-9;
@@ -202,7 +202,7 @@ impl CycleTracker {
     }
 
     /// Records a crossing with the tail tip position there; closes a cycle on a boundary.
-    /// `towed_drag` is F_r(v) of spec section 8.
+    /// `towed_drag` is F_r(v) of docs/model.md §8.
     /// `tail` is the tail tip's world position.
     pub fn record(&mut self, c: &Crossing, tail: Point, towed_drag: impl Fn(f64) -> f64) {
         let relative = sub(tail, water_at(&c.state));
@@ -384,7 +384,7 @@ fn locate(step: &DenseStep<{ state::LEN }>, phase0: f64, level: f64) -> f64 {
     0.5 * (a + b)
 }
 
-/// A_pp of spec-3d section 8: the samples projected on the plane normal to
+/// A_pp of docs/model.md §3-D 8: the samples projected on the plane normal to
 /// `direction`, their largest pairwise distance found, and the peak-to-peak
 /// extent along that pair's direction refined by [`peak_to_peak`]. In the plane
 /// the projections lie on one line and this is the 2-D measure.

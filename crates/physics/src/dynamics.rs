@@ -1,4 +1,4 @@
-//! Whole-body Newton-Euler dynamics (spec-3d section 6) and the right-hand side
+//! Whole-body Newton-Euler dynamics (docs/model.md §3-D 6) and the right-hand side
 //! of the state equations, with the internal loads and powers (sections 7, 8)
 //! evaluated alongside. O(N) per evaluation; buffers are sized once.
 //!
@@ -34,10 +34,10 @@ pub struct Evaluation<T: Real = f64> {
     /// dV0/dt and dw0/dt, world frame.
     pub head_acceleration: Vec3<T>,
     pub head_angular_acceleration: Vec3<T>,
-    /// P_f: power given to the water by all fluid loads, W (spec-3d section 8).
+    /// P_f: power given to the water by all fluid loads, W (docs/model.md §3-D 8).
     pub power_fluid: T,
     /// P_act, W: from the energy balance dKE/dt + P_f - P_g, which the discrete
-    /// model satisfies to round-off (spec-3d sections 8, 9.4), so that the right-hand
+    /// model satisfies to round-off (docs/model.md §3-D 8, 9.4), so that the right-hand
     /// side needs no sweep of the internal loads; [`Dynamics::internal_loads`] gives
     /// the same power from the internal moments.
     pub power_actuation: T,
@@ -132,7 +132,7 @@ impl<T: Real> Default for CellLoads<T> {
     }
 }
 
-/// A segment's constants in the balance (spec-3d sections 2, 6), gathered once
+/// A segment's constants in the balance (docs/model.md §3-D 2, 6), gathered once
 /// from [`Geometry`] so that the loops over the cells read one record per cell.
 #[derive(Clone, Copy, Debug)]
 struct Section {
@@ -451,7 +451,7 @@ impl<T: Real> Dynamics<T> {
         )
     }
 
-    /// K and the head-frame shape at state y (spec-3d sections 3, 4), into `shape`,
+    /// K and the head-frame shape at state y (docs/model.md §3-D 3, 4), into `shape`,
     /// over any scalar. The shape depends on the phase, the filters and the inputs only.
     pub fn integrate_shape<S: Real>(
         &self,
@@ -615,7 +615,7 @@ impl<T: Real> Dynamics<T> {
     }
 
     /// The internal loads N and C of the last evaluation, by the sweep from the tail
-    /// (spec-3d section 7), into the workspace, and the power of the internal
+    /// (docs/model.md §3-D 7), into the workspace, and the power of the internal
     /// moments P_act: the same power as the evaluation's (its energy balance) to
     /// round-off. Only the outputs and diagnostics need the loads themselves, so the
     /// right-hand side leaves the sweep to them.
@@ -645,7 +645,7 @@ impl<T: Real> Dynamics<T> {
         power(&w.shape, &w.internal_moment)
     }
 
-    /// F_rT (spec-3d section 5), head-frame components; zero when switched off.
+    /// F_rT (docs/model.md §3-D 5), head-frame components; zero when switched off.
     fn tail_load(&self, water: &Water<T>) -> Vec3<T> {
         if !self.resistance.tail_force {
             return Vec3::zero();
@@ -674,7 +674,7 @@ impl<T: Real> Dynamics<T> {
         Vec3::new(axial, T::zero(), T::zero())
     }
 
-    /// M q'' = b of spec-3d section 6, moments about r0, head-frame components.
+    /// M q'' = b of docs/model.md §3-D 6, moments about r0, head-frame components.
     ///
     /// With r'' = dV0/dt + dw0/dt x d + c and each segment's mass tensor
     /// Mc = mu I + m_a2 t2 t2^T + m_a3 t3 t3^T (body and added mass), M is the sum over
@@ -735,7 +735,7 @@ impl<T: Real> Dynamics<T> {
                 .resistance
                 .cell_viscous_force(&self.friction, g, i, k.v);
             let local = r.mul_vec(reactive.force + Flat::<T, P>::load(viscous));
-            // The Froude-Krylov force of an accelerating current (spec-3d section 5).
+            // The Froude-Krylov force of an accelerating current (docs/model.md §3-D 5).
             let fluid_force = if water.steady {
                 local
             } else {
@@ -864,7 +864,7 @@ impl<T: Real> Dynamics<T> {
     }
 
     /// The whole fluid loads and the net loads of every cell from r'' and dw/dt,
-    /// and the powers they make (spec-3d section 8): P_f over the fluid loads
+    /// and the powers they make (docs/model.md §3-D 8): P_f over the fluid loads
     /// relative to the water (without the point loads, added by the caller), P_g,
     /// and dKE/dt. In the plane ([`InPlane`]) the weight's loads are known zeros
     /// (`in_plane`: no net weight), so P_g is zero.
@@ -928,7 +928,7 @@ impl<T: Real> Dynamics<T> {
     }
 
     /// P_f = -[integral (f.(r' - U_c) + c.w) + F_rT.(r'(L) - U_c) + (F_rH + F_vH).(r'(0) - U_c)]
-    /// over the fluid loads (spec-3d section 8), from the distributed part.
+    /// over the fluid loads (docs/model.md §3-D 8), from the distributed part.
     fn fluid_power(
         &self,
         distributed: T,
@@ -970,7 +970,7 @@ impl<T: Real> Dynamics<T> {
 
     /// The linear impulse integral (mu r' + p) dX and the angular impulse about the
     /// world origin, integral [r x (mu r' + p) + R J R^T w + I_a w1 t1] dX
-    /// (spec-3d section 9.3), world frame, from the last kinematics.
+    /// (docs/model.md §3-D 9.3), world frame, from the last kinematics.
     pub fn impulse(&self, head: &HeadState<T>) -> (Vec3<T>, Vec3<T>) {
         let (g, w) = (&self.geom, &self.work);
         let (mut p, mut l) = (Vec3::zero(), Vec3::zero());

@@ -1,4 +1,4 @@
-//! Fluid loads on the body (spec section 5, spec-3d section 5): reactive
+//! Fluid loads on the body (docs/model.md §5, §3-D 5): reactive
 //! (Lighthill) and resistive (viscous) parts, in a section's own frame, for its
 //! velocity relative to the water. Every function returns a load in SI units;
 //! the parts that depend on the head's acceleration q'' are left to `dynamics`,
@@ -39,7 +39,7 @@ impl Resistance {
         }
     }
 
-    /// integral over the cell [x_a, x_b] of C_f(Re_X), Re_X = speed X / nu (spec section 5),
+    /// integral over the cell [x_a, x_b] of C_f(Re_X), Re_X = speed X / nu (docs/model.md §5),
     /// with the X^(-1/2) and X^(-1/5) factors integrated exactly, so the
     /// singular nose cell is exact too. Zero speed gives zero.
     #[inline]
@@ -68,7 +68,7 @@ impl Resistance {
     }
 
     /// Viscous lineic force on a cell in its section frame: the cross-flow drag
-    /// f_vt along t2 and t3 and the axial friction f_vl along t1 (spec-3d section 5),
+    /// f_vt along t2 and t3 and the axial friction f_vl along t1 (docs/model.md §3-D 5),
     /// for the velocity v relative to the water, N/m; `friction` is the friction law
     /// resolved for this swimmer's cells ([`Friction::new`]).
     #[inline(always)]
@@ -95,7 +95,7 @@ impl Resistance {
         v1_nose.abs() * v1_nose * (-0.5 * self.rho * self.cp * geom.nose_area)
     }
 
-    /// F_r(v): drag of the straight body towed at speed v (spec section 8), N.
+    /// F_r(v): drag of the straight body towed at speed v (docs/model.md §8), N.
     pub fn towed_drag(&self, geom: &Geometry, speed: f64) -> f64 {
         let v = speed.abs();
         let friction: f64 = (0..geom.cells)
@@ -107,7 +107,7 @@ impl Resistance {
     }
 }
 
-/// The axial friction law of spec section 5 resolved once per swimmer over the cells
+/// The axial friction law of docs/model.md §5 resolved once per swimmer over the cells
 /// of its geometry: every factor that does not depend on the speed (the powers of
 /// nu, of Re_tr nu and of the node abscissae, the perimeter over h) is taken here,
 /// so that an evaluation takes one root or power per cell and nothing else
@@ -176,8 +176,8 @@ impl Friction {
     }
 
     /// The friction law's integral of C_f over the cell times |v1| (m^2/s), such that
-    /// the mean lineic friction over the cell is -(1/2) rho P (this / h) v1 (spec
-    /// section 5).
+    /// the mean lineic friction over the cell is -(1/2) rho P (this / h) v1 (docs/model.md
+    /// §5).
     ///
     /// Written as powers of |v1| that vanish with it (|v1|^(1/2) laminar,
     /// |v1|^(4/5) turbulent, and the transition point Re_tr nu / |v1| folded in),
@@ -200,7 +200,7 @@ impl Friction {
     }
 }
 
-/// The reactive loads of a section (spec-3d section 5), section components,
+/// The reactive loads of a section (docs/model.md §3-D 5), section components,
 /// without the added-mass part -m_a2 (r''.t2) t2 - m_a3 (r''.t3) t3 of the force,
 /// which `dynamics` keeps with the accelerations, and without the added
 /// inertia -I_a (dw/dt . t1) t1 of the couple.

@@ -1,17 +1,17 @@
-//! Body geometry and sectional properties (spec section 2, spec-3d section 2),
+//! Body geometry and sectional properties (docs/model.md §2, §3-D 2),
 //! sampled once per swimmer at the cell midpoints of a uniform grid of N cells.
 //!
-//! The shape functions a(X), b(X) are the spec's parametric head and taper, or
-//! a tabulated profile ([`crate::profile`], issue 12 item 1) linearly
-//! interpolated between its rows. Every sectional property of the spec's table
+//! The shape functions a(X), b(X) are the parametric head and taper of docs/model.md §2, or
+//! a tabulated profile ([`crate::profile`], docs/model.md §2.4) linearly
+//! interpolated between its rows. Every sectional property of the table of docs/model.md (2.3)
 //! (mu, J, m_a2, m_a3, I_a, H2, H3, P) then follows from the table's a and b
 //! exactly as for the parametric body. Only the head needs a rule of its own,
-//! since a table has no l_h, a_h, b_h: following issue 12, the head of a
+//! since a table has no l_h, a_h, b_h: following docs/model.md (2.5), the head of a
 //! tabulated body ends at X_h where the section area pi a b is largest, and its
 //! semi-axes are taken there, so that M_a1 = rho k (2 pi / 3) X_h a(X_h) b(X_h)
-//! and S = pi a(X_h) b(X_h) (spec section 2 with l_h = X_h, a_h = a(X_h),
+//! and S = pi a(X_h) b(X_h) (docs/model.md §2 with l_h = X_h, a_h = a(X_h),
 //! b_h = b(X_h)). For the parametric body the largest section is the end of
-//! the head (the taper only narrows), so the rule gives back the spec's values;
+//! the head (the taper only narrows), so the rule gives back the values of docs/model.md (2.3);
 //! for a body whose largest section lies far back (the anguilliform profile's
 //! at about 0.3 L) the "head" is longer than the anatomical one, and M_a1 grows
 //! with it: the rule treats everything ahead of the thickest section as the
@@ -38,7 +38,7 @@ pub fn half_axes(body: &BodyParams, x: f64) -> (f64, f64) {
     }
 }
 
-/// The head of the body for M_a1 and S (spec section 2): (l_h, a_h, b_h), m.
+/// The head of the body for M_a1 and S (docs/model.md §2): (l_h, a_h, b_h), m.
 /// A tabulated body's head ends where its section area is largest (see the
 /// module documentation).
 pub fn head(body: &BodyParams) -> (f64, f64, f64) {

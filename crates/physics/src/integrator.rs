@@ -1,4 +1,4 @@
-//! Adaptive Dormand-Prince 5(4) integration with dense output (spec section 9).
+//! Adaptive Dormand-Prince 5(4) integration with dense output (docs/model.md §9).
 //!
 //! Steps end exactly on the requested time; failure (step-size underflow,
 //! non-finite state, runaway step count) is an error value with the state left

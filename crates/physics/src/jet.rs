@@ -1,4 +1,4 @@
-//! Second-order time jets (spec section 3): a value with its exact first and
+//! Second-order time jets (docs/model.md §3): a value with its exact first and
 //! second time derivatives, so that the strain K, dK/dt and d2K/dt2 come from
 //! one expression of each law, never from finite differences. Generic over the
 //! scalar, so that a jet of dual numbers also carries a directional derivative.

@@ -1,7 +1,7 @@
-//! The swimmer model of `model-spec-3d.md` (which extends `model-spec.md`), one
+//! The swimmer model of docs/model.md §1 to §10 and §3-D 1 to 10 (the planar model and its extension to 3-D), one
 //! module per concern: frames and attitude (section 1), geometry (2), gait (3),
 //! kinematics (4), fluid loads (5), dynamics (6), internal loads (7), cycle
-//! averages (8), integration (model-spec section 9), over the small 3-D math of
+//! averages (8), integration (docs/model.md §9), over the small 3-D math of
 //! [`math`], generic over the scalar type.
 pub mod attitude;
 pub mod cycle;

@@ -1,5 +1,5 @@
 //! Internal loads by one backward sweep from the tail, and the actuation power
-//! (spec-3d section 7). Vectors in head-frame components.
+//! (docs/model.md §3-D 7). Vectors in head-frame components.
 use super::geometry::Geometry;
 use super::kinematics::{CellKinematics, PointKinematics, Shape};
 use super::math::known::{Cross, Dot, Flat, FrameRef, I, Normal, O, Plane, Scalar, Stores};

@@ -1,4 +1,4 @@
-//! The small 3-D math the model is written in (spec-3d sections 1 and 4): a
+//! The small 3-D math the model is written in (docs/model.md §3-D 1 and 4): a
 //! scalar trait, vectors, rotation matrices, unit quaternions and the 6x6
 //! solve of the Newton-Euler system (section 6).
 //!
@@ -411,7 +411,7 @@ impl<T: Real> Mat3<T> {
 }
 
 /// A quaternion w + x i + y j + z k; a unit one is a rotation (the head's
-/// orientation state, spec-3d section 1: no singularity).
+/// orientation state, docs/model.md §3-D 1: no singularity).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Quat<T> {
     pub w: T,
@@ -500,7 +500,7 @@ impl Quat<f64> {
 }
 
 /// x^(4/5) and x^(-1/5) for x > 0, the powers of |v1| in the turbulent friction law
-/// (spec section 5), within 2 ulps of the exact x^(4/5) and within a few of
+/// (docs/model.md §5), within 2 ulps of the exact x^(4/5) and within a few of
 /// `libm::pow(x, 0.8)` at swimming speeds (far from 1, pow's 0.8, which is not quite
 /// 4/5, shows). The inverse fifth
 /// root by division-free Newton steps r <- r + r (1 - x r^5) / 5 from an estimate read

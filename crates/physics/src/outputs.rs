@@ -1,5 +1,5 @@
-//! What the swimmer reports (fmu-interface.md "Outputs", spec-3d section 10), in
-//! user-facing conventions (spec-3d section 1): the nose direction n = -t1(0), its
+//! What the swimmer reports (docs/fmu-interface.md §2.4, docs/model.md §3-D 10), in
+//! user-facing conventions (docs/model.md §3-D 1): the nose direction n = -t1(0), its
 //! yaw (heading, unwrapped), pitch (nose up positive) and roll (right side down
 //! positive).
 use serde::{Deserialize, Serialize};
@@ -48,20 +48,20 @@ pub struct Outputs<T = f64> {
     pub com_x: T,
     pub com_y: T,
     pub com_z: T,
-    /// P_f: power transferred to the fluid, W (spec section 8).
+    /// P_f: power transferred to the fluid, W (docs/model.md §8).
     pub power_fluid: T,
-    /// P_act: power delivered by the actuators, W (spec section 7).
+    /// P_act: power delivered by the actuators, W (docs/model.md §7).
     pub power_actuation: T,
     /// Time integrals of P_f and P_act since initialisation, J.
     pub energy_fluid: T,
     pub energy_actuation: T,
-    /// KE of the body (spec-3d section 8), J.
+    /// KE of the body (docs/model.md §3-D 8), J.
     pub kinetic_energy: T,
     /// Completed gait cycles.
     pub cycle_count: u64,
     /// Over the last completed cycle (0 before the first): mean speed through the water m/s,
     /// mean speed over ground m/s, mean fluid power W, efficiency eta_f and Strouhal number
-    /// (relative to the water, spec-3d section 8).
+    /// (relative to the water, docs/model.md §3-D 8).
     pub cycle_mean_speed: T,
     pub cycle_mean_ground_speed: T,
     pub cycle_mean_power: T,

@@ -1,6 +1,6 @@
-//! Model parameters, gait inputs and their validation (spec sections 2, 3, 5, 9).
+//! Model parameters, gait inputs and their validation (docs/model.md §2, 3, 5, 9).
 //!
-//! Every default is the spec's. Validation names the offending field and value
+//! Every default is that of docs/model.md. Validation names the offending field and value
 //! and never panics.
 use serde::{Deserialize, Serialize};
 
@@ -8,11 +8,11 @@ use super::ModelError;
 use super::layout::{self, GAIT_INPUTS, N_FILTERS};
 use super::profile::BodyProfile;
 
-/// Body dimensions and density (spec section 2). Lengths in m, density in kg/m^3.
+/// Body dimensions and density (docs/model.md §2). Lengths in m, density in kg/m^3.
 ///
 /// With a [`BodyProfile`] the sections come from its table and the six
 /// parametric shape fields (`head_length` to `tail_half_height`) are ignored
-/// (issue 12 item 1); `length`, `density` and `ballast_offset` still apply.
+/// (docs/model.md §2.4); `length`, `density` and `ballast_offset` still apply.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct BodyParams {
@@ -31,9 +31,9 @@ pub struct BodyParams {
     /// rho_b, kg/m^3.
     pub density: f64,
     /// delta: the sections' mass centres lie this far below the backbone, along -t3, m
-    /// (the ballast, spec-3d section 2).
+    /// (the ballast, docs/model.md §3-D 2).
     pub ballast_offset: f64,
-    /// A tabulated body (issue 12 item 1); None: the parametric body of spec section 2.
+    /// A tabulated body (docs/model.md §2.4); None: the parametric body of docs/model.md §2.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub profile: Option<BodyProfile>,
 }
@@ -106,7 +106,7 @@ pub struct FluidParams {
     pub density: f64,
     /// nu, m^2/s.
     pub kinematic_viscosity: f64,
-    /// g, m/s^2 (gravity is -g e3, spec-3d section 1).
+    /// g, m/s^2 (gravity is -g e3, docs/model.md §3-D 1).
     pub gravity: f64,
 }
 
@@ -120,7 +120,7 @@ impl Default for FluidParams {
     }
 }
 
-/// Fluid-load coefficients and switches (spec section 5).
+/// Fluid-load coefficients and switches (docs/model.md §5).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct HydroParams {
@@ -177,7 +177,7 @@ impl Default for GaitParams {
     }
 }
 
-/// Discretisation and integrator settings (spec section 9).
+/// Discretisation and integrator settings (docs/model.md §9).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SolverParams {
@@ -210,7 +210,7 @@ pub struct InitialParams {
     pub z: f64,
     /// Yaw of the nose direction, rad from e1.
     pub heading: f64,
-    /// Pitch (nose up positive) and roll (right side down positive), rad (spec-3d section 1).
+    /// Pitch (nose up positive) and roll (right side down positive), rad (docs/model.md §3-D 1).
     pub pitch: f64,
     pub roll: f64,
     /// Speed along the nose direction, over ground, m/s.
@@ -336,7 +336,7 @@ impl Params {
     }
 }
 
-/// The gait inputs (spec section 3), held between calls to `advance_to`.
+/// The gait inputs (docs/model.md §3), held between calls to `advance_to`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct GaitInputs {
@@ -352,7 +352,7 @@ pub struct GaitInputs {
     pub frequency: f64,
     /// K_turn, 1/m: uniform curvature added to the wave.
     pub turn_curvature: f64,
-    /// B, m: vertical deflection amplitude (law 1, spec-3d section 3).
+    /// B, m: vertical deflection amplitude (law 1, docs/model.md §3-D 3).
     pub pitch_amplitude: f64,
     /// K0_p, 1/m: pitch-plane curvature amplitude (law 2).
     pub pitch_curvature_amplitude: f64,

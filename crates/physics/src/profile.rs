@@ -1,5 +1,5 @@
-//! Tabulated body profiles (issue 12 item 1): the half-width a and half-height b
-//! of the elliptic sections (spec section 2, spec-3d section 2) read from a CSV
+//! Tabulated body profiles (docs/model.md §2.4): the half-width a and half-height b
+//! of the elliptic sections (docs/model.md §2, §3-D 2) read from a CSV
 //! table instead of the parametric head-and-taper shape.
 //!
 //! The format: a header line naming the three columns `s`, `half_width`,
@@ -46,7 +46,7 @@ pub struct ProfileError {
     pub problem: String,
 }
 
-/// The head of a tabulated body (issue 12): it ends where the section area
+/// The head of a tabulated body (docs/model.md (2.5)): it ends where the section area
 /// a b is largest; its semi-axes are taken there.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TabulatedHead {
@@ -222,7 +222,7 @@ impl BodyProfile {
         (lerp(&self.half_width), lerp(&self.half_height))
     }
 
-    /// Where the section area a b is largest (the head's end, issue 12). On
+    /// Where the section area a b is largest (the head's end, docs/model.md (2.5)). On
     /// each segment a b is a quadratic in s, so its maximum is at a row or at
     /// the vertex of a concave segment; the first maximum from the nose wins.
     pub fn head(&self) -> TabulatedHead {

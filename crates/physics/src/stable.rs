@@ -1,4 +1,4 @@
-//! Swimming until the gait's averages are stabilised (spec section 8: the cycle
+//! Swimming until the gait's averages are stabilised (docs/model.md §8: the cycle
 //! mean speed changes by less than 0.1 % from one cycle to the next).
 use serde::{Deserialize, Serialize};
 
@@ -10,7 +10,7 @@ use super::swimmer::Swimmer;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct StabilityCriterion {
-    /// Stable when |v_bar(n) - v_bar(n-1)| <= tolerance v_bar(n) (spec section 8: 1e-3).
+    /// Stable when |v_bar(n) - v_bar(n-1)| <= tolerance v_bar(n) (docs/model.md §8: 1e-3).
     pub tolerance: f64,
     /// Cycles to complete before the test may pass (the first holds the gait's ramp-in).
     pub min_cycles: u64,

@@ -110,7 +110,7 @@ pub struct Diagnostics {
     /// C(0) from the sweep, N m: must vanish.
     pub moment_at_nose: Point,
     /// P_act from the sweep's internal moments, W: must equal the evaluation's
-    /// `power_actuation`, which is the energy balance dKE/dt + P_f - P_g (spec-3d 9.4).
+    /// `power_actuation`, which is the energy balance dKE/dt + P_f - P_g (docs/model.md §3-D 9.4).
     pub internal_power: f64,
     pub head: HeadState,
     /// r'(L): velocity of the tail tip, m/s.
@@ -285,7 +285,7 @@ impl Swimmer {
 
     /// The body's and the fluid's linear impulse integral (mu r' + p) dX, N s, and
     /// their angular impulse integral [r x (mu r' + p) + R J R^T w + I_a w1 t1] dX
-    /// about the origin, N m s, world frame (spec-3d section 9.3), at the current
+    /// about the origin, N m s, world frame (docs/model.md §3-D 9.3), at the current
     /// state: from the workspace, which holds the evaluation there. Computed when
     /// asked rather than at every step, since only the verification reads them.
     pub fn impulse(&self) -> (Point, Point) {
@@ -309,7 +309,7 @@ impl Swimmer {
         self.tracker.last()
     }
 
-    /// F_r(v): drag of the straight body towed at v m/s (spec section 8), N.
+    /// F_r(v): drag of the straight body towed at v m/s (docs/model.md §8), N.
     pub fn towed_drag(&self, speed: f64) -> f64 {
         self.dynamics
             .resistance
@@ -520,8 +520,8 @@ pub(crate) struct Discrete {
 }
 
 /// The outputs at state `y` from the dynamics' evaluation `e` there, whose
-/// buffers its workspace still holds (fmu-interface.md "Outputs", spec-3d
-/// section 10), over any scalar: with dual numbers, their directional derivatives.
+/// buffers its workspace still holds (docs/fmu-interface.md §2.4, docs/model.md §3-D
+/// 10), over any scalar: with dual numbers, their directional derivatives.
 pub(crate) fn outputs_at<T: Real>(
     dynamics: &Dynamics<T>,
     y: &State<T>,
@@ -584,7 +584,7 @@ pub(crate) fn outputs_at<T: Real>(
 }
 
 /// The head velocity's components along the horizontal nose direction and
-/// across it (to the nose's left), m/s (spec-3d section 10).
+/// across it (to the nose's left), m/s (docs/model.md §3-D 10).
 fn horizontal_components<T: Real>(v: Vec3<T>, frame: &Mat3<T>) -> (T, T) {
     let nose = -frame.c[0];
     let norm = nose.x.hypot(nose.y);
@@ -597,7 +597,7 @@ fn horizontal_components<T: Real>(v: Vec3<T>, frame: &Mat3<T>) -> (T, T) {
 
 /// Straight body, nose at `initial.(x, y, z)` with the attitude of
 /// `initial.(heading, pitch, roll)`, moving along the nose direction at
-/// `initial.speed` over ground; filters as spec section 3 says.
+/// `initial.speed` over ground; filters as docs/model.md §3 says.
 fn initial_state(params: &Params, inputs: &GaitInputs) -> State {
     let ini = &params.initial;
     let mut y = [0.0; state::LEN];

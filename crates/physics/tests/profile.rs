@@ -1,4 +1,4 @@
-//! Tabulated body profiles (issue 12 item 1): the geometry of a table equals
+//! Tabulated body profiles (docs/model.md §2.4): the geometry of a table equals
 //! the parametric body's at the table's rows, the paper's default body as a
 //! table swims like the parametric one, and the shipped anguilliform body swims.
 use eel_physics::geometry::{Geometry, half_axes};
@@ -65,7 +65,7 @@ fn geometry_from_a_table_equals_the_parametric_body_at_the_tables_rows() {
     assert_eq!(t.perimeter, p.perimeter);
     assert_eq!(t.mass, p.mass);
     assert_eq!((t.ma2_tail, t.ma3_tail), (p.ma2_tail, p.ma3_tail));
-    // The largest section is the end of the head: M_a1 and S are the spec's.
+    // The largest section is the end of the head: M_a1 and S are those of docs/model.md (2.3).
     assert_eq!(t.ma1_head, p.ma1_head);
     assert_eq!(t.nose_area, p.nose_area);
 }

@@ -1,4 +1,4 @@
-//! The verification cases of model-spec.md section 10, plus turning and
+//! The verification cases of docs/model.md §10, plus turning and
 //! head-ward waves. Each asserts numbers with its tolerance justified inline.
 
 /// The planar suite runs unchanged on the 3-D model: it reads the horizontal
@@ -25,7 +25,7 @@ use eel_physics::{CycleMetrics, StabilityCriterion};
 use eel_physics::{GaitInputs, Params, Swimmer};
 
 /// Swims until the cycle mean speed changes by less than 0.1 % between
-/// consecutive cycles (spec section 8), at most `max_cycles`.
+/// consecutive cycles (docs/model.md §8), at most `max_cycles`.
 fn swim_until_stable(params: Params, gait: GaitInputs, max_cycles: u64) -> (Swimmer, CycleMetrics) {
     let mut s = Swimmer::new(params, gait).unwrap();
     let criterion = StabilityCriterion {
@@ -166,7 +166,7 @@ fn impulse_is_conserved_without_dissipation_tail_force_or_axial_added_mass() {
 
 #[test]
 fn axial_added_mass_of_the_head_breaks_impulse_conservation() {
-    // F_rH is not the rate of change of a momentum (spec section 10, case 4).
+    // F_rH is not the rate of change of a momentum (docs/model.md §10, case 4).
     let mut p = conservative_params();
     p.hydro.k_axial = 0.32;
     let (dp, _) = impulse_drift(p);
@@ -189,7 +189,7 @@ fn actuation_power_balances_kinetic_energy_rate_and_fluid_power() {
         }
         // The sweep's C(X) is the exact generalised force of the discrete shape, so the
         // balance holds to round-off at any N (measured ~4e-15), better than the
-        // second-order bound the spec allows.
+        // second-order bound docs/model.md §7 allows.
         assert!(
             worst < 1e-10 * scale,
             "N = {cells}: residual {worst:e} of {scale:e}"
@@ -247,7 +247,7 @@ fn results_converge_in_the_number_of_cells() {
         swim_until_stable(p, GaitInputs::default(), 200).1
     };
     let (c100, c200, c800) = (metrics(100), metrics(200), metrics(800));
-    // Spec section 9: N = 100 within 0.5 % of N = 800.
+    // docs/model.md §9: N = 100 within 0.5 % of N = 800.
     assert!(
         rel(c100.mean_speed, c800.mean_speed) < 5e-3,
         "{} vs {}",

@@ -1,4 +1,4 @@
-//! The checks of model-spec-3d.md section 9 (the planar reduction's agreement with
+//! The checks of docs/model.md §3-D 9 (the planar reduction's agreement with
 //! the planar core is pinned by the FMU-level fixtures in tests/planar_fixtures.rs),
 //! plus the water current's Galilean invariance and Froude-Krylov force, and exact
 //! directional derivatives through the right-hand side. Tolerances are justified inline.
@@ -81,7 +81,7 @@ fn a_planar_gait_stays_in_the_horizontal_plane_to_round_off() {
     }
 }
 
-/// Rotates v by the Z-Y-X angles of spec-3d section 1: Rz(yaw) Ry(-pitch) Rx(roll) v.
+/// Rotates v by the Z-Y-X angles of docs/model.md §3-D 1: Rz(yaw) Ry(-pitch) Rx(roll) v.
 fn rotate(v: V3, yaw: f64, pitch: f64, roll: f64) -> V3 {
     let rx = |v: V3, a: f64| {
         [

@@ -16,7 +16,7 @@ use super::status::Status;
 use super::store::{Handle, Store};
 
 /// Relative tolerance on communication points and the stop time
-/// (fmu-interface.md, "Behaviour of the C API").
+/// (docs/fmu-interface.md §5).
 const TIME_TOLERANCE: f64 = 1e-9;
 
 /// The FMI-level part of the instance state (saved with the FMU state).

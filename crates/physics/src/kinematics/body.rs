@@ -1,5 +1,5 @@
 //! The head-frame kinematics of every node and segment from the head's state and
-//! the body's shape (spec-3d section 4), one formula over the kinds of a [`Plane`].
+//! the body's shape (docs/model.md §3-D 4), one formula over the kinds of a [`Plane`].
 use super::head::HeadState;
 use super::shape::Shape;
 use crate::math::known::{Cross, Flat, Frame, I, InPlane, Normal, O, Plane, Scalar, Space, Stores};
@@ -57,7 +57,7 @@ impl<T: Real> Default for CellKinematics<T> {
     }
 }
 
-/// r - r0, r' and c of a node (spec-3d section 4), head-frame components.
+/// r - r0, r' and c of a node (docs/model.md §3-D 4), head-frame components.
 #[inline]
 fn node_kinematics<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
     v0: Flat<T, P>,

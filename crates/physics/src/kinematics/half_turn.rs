@@ -1,5 +1,5 @@
 //! The half rotation of each segment, E = exp(hat(theta)) with theta = K h / 2,
-//! and the spin J_r(theta) dtheta/dt it adds (spec-3d section 4), for every cell
+//! and the spin J_r(theta) dtheta/dt it adds (docs/model.md §3-D 4), for every cell
 //! in one pass over arrays.
 use super::rodrigues::{
     SHORT_SERIES_LIMIT, rodrigues_coefficients, rotation_coefficients, series_coefficients_at,

@@ -1,7 +1,7 @@
 //! The head's pose and rates, the base of the body's kinematics.
 use crate::math::{Mat3, Quat, Real, Vec3};
 
-/// The head's pose and rates (spec-3d section 1), in the world frame, with the
+/// The head's pose and rates (docs/model.md §3-D 1), in the world frame, with the
 /// head-frame components that the loads use.
 #[derive(Clone, Copy, Debug)]
 pub struct HeadState<T: Real = f64> {

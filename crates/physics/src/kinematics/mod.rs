@@ -1,4 +1,4 @@
-//! Kinematics by cumulative integration along the body (spec-3d section 4).
+//! Kinematics by cumulative integration along the body (docs/model.md §3-D 4).
 //!
 //! The discrete body is a chain of N straight segments joined at the nodes
 //! X_i = i h. Segment i turns from node i to node i + 1 by the rotation
@@ -11,7 +11,7 @@
 //! frames: the section spin Om (R_s^T dR_s/dt = hat(Om)) and its rate go through
 //! each half rotation E = exp(hat(theta)) as Om' = E^T Om + J_r(theta) dtheta/dt,
 //! J_r being the right Jacobian of SO(3). So the loads' power balances the
-//! kinetic energy to round-off (spec-3d section 9.4).
+//! kinetic energy to round-off (docs/model.md §3-D 9.4).
 //!
 //! Everything here is in head-frame components (the basis R0 = [t1 t2 t3](0));
 //! `dynamics` turns the head's accelerations back into the world.

@@ -1,4 +1,4 @@
-//! The body's shape (spec-3d section 4): frames, spins and positions along the
+//! The body's shape (docs/model.md §3-D 4): frames, spins and positions along the
 //! body from the strain, chained from the nose through each cell's half turns.
 //! Each chain is one formula over the kinds of a [`Plane`]: a planar shape
 //! (K2 = 0) takes it with the out-of-plane components known to be zero.
@@ -102,7 +102,7 @@ impl<T: Real> Shape<T> {
         self.turns.planar
     }
 
-    /// Frames, spins and xi along the body (spec-3d section 4), from the strain
+    /// Frames, spins and xi along the body (docs/model.md §3-D 4), from the strain
     /// already stored at the midpoints.
     ///
     /// Every cell's half rotation first (the cells are independent: the compiler
