@@ -774,7 +774,7 @@ mod tests {
     fn the_envelope_fit_finds_an_exact_exponential_and_the_linear_envelope_misfit() {
         let (a, alpha, rms) = fit_exponential_envelope(|x| 0.1 * (1.5 * (x - 1.0)).exp());
         assert!((a - 0.1).abs() < 1e-9 && (alpha - 1.5).abs() < 1e-9 && rms < 1e-9);
-        // published-swimming.md (D): the best exponential has a few per cent of rms error.
+        // Derived in docs/validation.md (D): the best exponential has a few per cent of rms error.
         let (_, alpha, rms) = fit_exponential_envelope(|x| 0.125 * (x + 0.03125) / 1.03125);
         assert!(
             alpha > 1.0 && alpha < 2.0 && rms > 0.02 && rms < 0.15,

@@ -356,7 +356,7 @@ RULES: list[Rule] = [
 
 # What must not remain. Anywhere in code files (comments, docstrings and
 # literals): a document outside the repository.
-OUTSIDE_DOCS = r"model-spec|spec-3d|shared/docs|(?<![\w/])fmu-interface\.md"
+OUTSIDE_DOCS = r"model-spec|spec-3d|shared/docs|shared/reference|published-swimming|(?<![\w/])fmu-interface\.md"
 REMAINING_LITERAL = re.compile(OUTSIDE_DOCS)
 # In comments and docstrings also "the spec", an issue number, a bare section sign.
 REMAINING_COMMENT = re.compile(
@@ -368,7 +368,7 @@ IN_REPO_SECTION = re.compile(
     rf"(?:(?:,|{W}and|{W}to){W}§[^,;)\n]*)*)"
 )
 # In Markdown: only documents outside the repository.
-REMAINING_MD = re.compile(r"model-spec|spec-3d|shared/docs")
+REMAINING_MD = re.compile(r"model-spec|spec-3d|shared/docs|shared/reference|published-swimming")
 
 
 # ---------------------------------------------------------------------------

@@ -46,13 +46,13 @@ pub struct SimulateArgs {
     /// Output and communication interval, s.
     #[arg(long, value_name = "SECONDS", default_value_t = 0.01)]
     pub interval: f64,
-    /// A: lateral-deflection amplitude, m (law 1).
+    /// A: lateral-deflection amplitude, m (laws 1 and 3).
     #[arg(long, allow_negative_numbers = true)]
     pub amplitude: Option<f64>,
     /// K0: curvature amplitude, 1/m (law 2).
     #[arg(long, allow_negative_numbers = true)]
     pub curvature_amplitude: Option<f64>,
-    /// alpha: envelope growth towards the tail.
+    /// alpha: envelope growth towards the tail (laws 1 and 2).
     #[arg(long, allow_negative_numbers = true)]
     pub alpha: Option<f64>,
     /// lambda: wavelength, m.
@@ -67,7 +67,7 @@ pub struct SimulateArgs {
     /// K_turn: uniform turning curvature, 1/m.
     #[arg(long, allow_negative_numbers = true)]
     pub turn_curvature: Option<f64>,
-    /// B: vertical-deflection amplitude, m (law 1).
+    /// B: vertical-deflection amplitude, m (laws 1 and 3).
     #[arg(long, allow_negative_numbers = true)]
     pub pitch_amplitude: Option<f64>,
     /// K0_pitch: vertical curvature amplitude, 1/m (law 2).

@@ -124,7 +124,7 @@ rights it when it rolls or pitches.</li>
 <code>head.pitch</code> (positive nose up), <code>head.roll</code> (positive right side
 down, unwrapped), with their rates; start attitude <code>initial.pitch</code>,
 <code>initial.roll</code>, start height <code>initial.z</code>.</li>
-<li>Gait in the vertical plane: <code>gait.pitch_amplitude</code> (law 1) or
+<li>Gait in the vertical plane: <code>gait.pitch_amplitude</code> (laws 1 and 3) or
 <code>gait.pitch_curvature_amplitude</code> (law 2), the same wave as the lateral one
 delayed by <code>gait.pitch_phase</code>; <code>gait.dive_curvature</code> bends the body
 uniformly in the vertical plane, <b>positive dives</b> (as a positive

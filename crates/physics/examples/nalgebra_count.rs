@@ -1,5 +1,5 @@
-//! Our 3-D types against nalgebra's, in bits and in instructions (docs/speed-baseline.md;
-//! the figures are quoted in `math.rs`):
+//! Our 3-D types against nalgebra's, in bits and in instructions (the figures, and the
+//! decision they led to, are in `math.rs`):
 //!
 //! ```text
 //! cargo build --release -p eel-physics --example nalgebra_count
@@ -10,7 +10,9 @@
 //! Each kernel runs over the cells of a body (N = 100) at f64 and at `Dual64`: the
 //! node kinematics' cross products (`kinematics::body`), a section frame applied and
 //! transposed (R^T R v), the head quaternion's matrix, and the 6x6 solve of the
-//! Newton-Euler system. The program stops with a message if a kernel's bits differ.
+//! Newton-Euler system. For each it prints whether nalgebra's result has the same bits as
+//! ours (the quaternion's matrix and the solve do not: their operations are ordered
+//! differently).
 use std::hint::black_box;
 
 use eel_physics::math::{Mat3, Quat, Real, Vec3, solve_spd6};
