@@ -268,12 +268,6 @@ impl<T: Real> Vec3<T> {
         )
     }
 
-    /// self x (0, y, z), without the products by the zero first component.
-    #[inline]
-    pub fn cross_transverse(self, y: T, z: T) -> Self {
-        Vec3::new(self.y * z - self.z * y, -(self.x * z), self.x * y)
-    }
-
     #[inline]
     pub fn scale(self, k: T) -> Self {
         Vec3::new(self.x * k, self.y * k, self.z * k)
@@ -373,13 +367,6 @@ impl<T: Real> Mat3<T> {
     #[inline]
     pub fn mul_vec(&self, v: Vec3<T>) -> Vec3<T> {
         self.c[0].scale(v.x) + self.c[1].scale(v.y) + self.c[2].scale(v.z)
-    }
-
-    /// M (0, y, z): for a vector known to have no first component, without the
-    /// products by that zero.
-    #[inline]
-    pub fn mul_transverse(&self, y: T, z: T) -> Vec3<T> {
-        self.c[1].scale(y) + self.c[2].scale(z)
     }
 
     /// M^T v: the components of v on the columns.
