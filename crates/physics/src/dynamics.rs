@@ -668,6 +668,12 @@ impl<T: Real> Dynamics<T> {
     }
 
     /// F_rH + F_vH once the head-frame dV0/dt is known, N.
+    ///
+    /// The load of [`Self::nose_free_load`] with its dV0/dt part, but rounded as
+    /// -M_a1 (dV0/dt + dv1_free) rather than that load minus M_a1 dV0/dt: the other
+    /// rounding moves every recorded output (this force enters P_f, integrated as a
+    /// state whose error control sets the steps). Nor can that load be this one at
+    /// dV0/dt = 0: the extra addition costs an instruction and can flip a zero's sign.
     fn nose_force(&self, nose: &Nose<T>, acc: Vec3<T>) -> Vec3<T> {
         let axial = -((acc.x + nose.dv1_free) * self.geom.ma1_head)
             + self.resistance.nose_drag(&self.geom, nose.v.x);

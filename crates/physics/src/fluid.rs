@@ -42,6 +42,11 @@ impl Resistance {
     /// integral over the cell [x_a, x_b] of C_f(Re_X), Re_X = speed X / nu (docs/model.md §5),
     /// with the X^(-1/2) and X^(-1/5) factors integrated exactly, so the
     /// singular nose cell is exact too. Zero speed gives zero.
+    ///
+    /// The same law as [`Friction::cell_factor`], which the right-hand side uses, in
+    /// another order of operations: evaluated through `Friction`, the towed drag F_r
+    /// differs from this one in the last bits for most speeds, which would move the
+    /// recorded efficiency eta_f (docs/model.md §8); so F_r keeps this form.
     #[inline]
     pub fn cell_friction_integral(&self, geom: &Geometry, cell: usize, speed: f64) -> f64 {
         if speed <= 0.0 {
@@ -49,8 +54,7 @@ impl Resistance {
         }
         let (xa, xb) = (cell as f64 * geom.h, (cell + 1) as f64 * geom.h);
         let x_tr = self.re_transition * self.nu / speed;
-        let laminar = |a: f64, sqrt_a: f64, sqrt_b: f64| {
-            let _ = a;
+        let laminar = |sqrt_a: f64, sqrt_b: f64| {
             self.cf_laminar * (self.nu / speed).sqrt() * 2.0 * (sqrt_b - sqrt_a)
         };
         let turbulent = |p45_a: f64, p45_b: f64| {
@@ -59,11 +63,11 @@ impl Resistance {
         let (sa, sb) = (geom.sqrt_node[cell], geom.sqrt_node[cell + 1]);
         let (pa, pb) = (geom.pow45_node[cell], geom.pow45_node[cell + 1]);
         if x_tr >= xb {
-            laminar(xa, sa, sb)
+            laminar(sa, sb)
         } else if x_tr <= xa {
             turbulent(pa, pb)
         } else {
-            laminar(xa, sa, x_tr.sqrt()) + turbulent(libm::pow(x_tr, 0.8), pb)
+            laminar(sa, x_tr.sqrt()) + turbulent(libm::pow(x_tr, 0.8), pb)
         }
     }
 
