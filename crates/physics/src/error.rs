@@ -19,10 +19,11 @@ pub enum ModelError {
         value: f64,
         reason: &'static str,
     },
-    #[error(
-        "invalid inputs gait.envelope_c0 = {e0}, gait.envelope_c1 = {e1}, gait.envelope_c2 = {e2}: their sum (law 3's normalisation E(1)) must be > 0 and at least 1e-3 (|c0| + |c1| + |c2|); negate all three for the same envelope"
-    )]
-    InvalidEnvelope { e0: f64, e1: f64, e2: f64 },
+    /// Inputs that a curvature law refuses together (its
+    /// [`CurvatureLaw::validate`](crate::gait::laws::CurvatureLaw::validate)); the
+    /// message names the inputs, their values and the rule.
+    #[error("invalid inputs {0}")]
+    InvalidLawInputs(String),
     #[error("cannot advance to t = {target} s: it is before the current time {time} s")]
     TimeGoesBackwards { time: f64, target: f64 },
     #[error(

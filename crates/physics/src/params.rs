@@ -159,6 +159,7 @@ impl Default for HydroParams {
 
 /// Which curvature law drives the body: the table of laws is in `gait/laws/mod.rs`.
 pub use super::gait::laws::GaitLaw;
+pub use super::gait::laws::control_points::CONTROL_POINTS;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -365,27 +366,14 @@ pub struct GaitInputs {
     pub current_y: f64,
     pub current_z: f64,
     /// e0, e1, e2: law 3's envelope E(s) = (e0 + e1 s + e2 s^2) / (e0 + e1 + e2), s = X/L;
-    /// dimensionless. Their sum must stay positive (see [`MIN_ENVELOPE_NORMALISATION`]).
+    /// dimensionless. Their sum must stay positive (see
+    /// [`MIN_ENVELOPE_NORMALISATION`](crate::gait::laws::polynomial_envelope::MIN_ENVELOPE_NORMALISATION)).
     pub envelope_c0: f64,
     pub envelope_c1: f64,
     pub envelope_c2: f64,
     /// Law 4's curvatures at the control points X = (i - 1) L / 7, i = 1..8, 1/m.
     pub curvature: [f64; CONTROL_POINTS],
 }
-
-/// Law 4's number of curvature control points, nose and tail tip included.
-pub const CONTROL_POINTS: usize = 8;
-
-/// Law 3's normalisation e0 + e1 + e2 = p(1) must be at least this fraction of
-/// |e0| + |e1| + |e2|, which bounds |E(s)| <= 1000 along the body (|p(s)| <= sum |e_i|
-/// on [0, 1]). Zero would make the law singular, and a sum that changed sign would
-/// pass through zero while filtered. The bound survives the filters: each filtered
-/// e_i is the same positively weighted average of its past inputs (the critically
-/// damped impulse response w^2 t e^{-wt} is positive, all filters share tau), so the
-/// filtered sum is that average of past sums, at least the fraction times the average
-/// of sum |e_i|, itself at least sum |filtered e_i|. Negating all three gives the same
-/// envelope, so requiring a positive sum loses nothing.
-pub const MIN_ENVELOPE_NORMALISATION: f64 = 1e-3;
 
 impl Default for GaitInputs {
     /// The paper's initial gait (table 1): A = 0.08 m, alpha = 3, lambda = 1 m, T = 0.75 s.
@@ -464,19 +452,10 @@ impl GaitInputs {
                 reason: "must be > 0",
             });
         }
-        self.validate_envelope()
-    }
-
-    /// Law 3's normalisation: see [`MIN_ENVELOPE_NORMALISATION`]. Checked whatever the
-    /// law, so that a switch of law can never meet a singular envelope.
-    fn validate_envelope(&self) -> Result<(), ModelError> {
-        let (e0, e1, e2) = (self.envelope_c0, self.envelope_c1, self.envelope_c2);
-        let sum = e0 + e1 + e2;
-        if sum >= MIN_ENVELOPE_NORMALISATION * (e0.abs() + e1.abs() + e2.abs()) && sum > 0.0 {
-            Ok(())
-        } else {
-            Err(ModelError::InvalidEnvelope { e0, e1, e2 })
-        }
+        // Every law's checks, not only the law in use: GaitInputs does not know
+        // which law is in use, and a switch of law must never meet inputs that
+        // law refuses (a singular envelope, say).
+        GaitLaw::validate_inputs(self)
     }
 }
 

@@ -222,7 +222,7 @@ fn a_singular_or_sign_changing_envelope_is_refused_with_the_names_and_values() {
             ..carling()
         };
         let err = s.set_inputs(bad).unwrap_err();
-        assert!(matches!(err, ModelError::InvalidEnvelope { .. }), "{err}");
+        assert!(matches!(err, ModelError::InvalidLawInputs(_)), "{err}");
         let text = err.to_string();
         for (name, v) in [("c0", e0), ("c1", e1), ("c2", e2)] {
             assert!(

@@ -9,7 +9,7 @@ use std::f64::consts::TAU;
 
 use super::jet::Jet;
 use super::math::Real;
-use super::params::{CONTROL_POINTS, GaitLaw};
+use super::params::GaitLaw;
 
 // The filtered inputs, in the order of `GaitInputs::to_array`, and the filters
 // that start at 0 so that the body starts straight: declared in `crate::layout`.

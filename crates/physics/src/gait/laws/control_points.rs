@@ -2,10 +2,13 @@
 //! curvatures plus K_turn, linear in them, so that its jets are exact too; K2 is
 //! K_dive alone (no pitch wave).
 use super::CurvatureLaw;
-use crate::gait::{CONTROL_CURVATURE, CONTROL_POINTS, DIVE, Filters, Strain, TURN, Wave};
+use crate::gait::{CONTROL_CURVATURE, DIVE, Filters, Strain, TURN, Wave};
 use crate::jet::Jet;
 use crate::math::Real;
 use crate::params::GaitInputs;
+
+/// Law 4's number of curvature control points, nose and tail tip included.
+pub const CONTROL_POINTS: usize = 8;
 
 /// The interpolation, the not-a-knot cubic spline through (X_i, c_i),
 /// X_i = (i - 1) H, H = L / 7. Not-a-knot rather than natural: it reproduces every
@@ -200,6 +203,7 @@ impl<T: Real> CurvatureLaw<T> for ControlPoints<T> {
 #[cfg(test)]
 mod tests {
     use super::super::testing::*;
+    use super::CONTROL_POINTS;
     use crate::gait::*;
     use crate::jet::Jet;
 

@@ -32,7 +32,10 @@ pub trait CurvatureLaw<T: Real>: Copy + std::fmt::Debug {
     /// `length` metres.
     fn new(filters: &Filters<'_, T>, wave: &Wave<T>, length: f64) -> Self;
 
-    /// K2, K3 at X = `x` and their two time derivatives, 1/m.
+    /// K2, K3 at X = `x` and their two time derivatives, 1/m, the dive and turn
+    /// curvatures included: each law adds them inside its own sums, where they cost
+    /// nothing more (a law without a pitch wave hands K_dive over as it is), which
+    /// one addition after the law's would not.
     fn strain(&self, wave: &Wave<T>, x: f64) -> Strain<T>;
 
     /// [`Self::strain`] at x0, x0 + h, ..., one per element of `out`.
@@ -58,6 +61,13 @@ pub trait CurvatureLaw<T: Real>: Copy + std::fmt::Debug {
             let k = self.strain(wave, x0 + i as f64 * h);
             each(k.k2.v, k.k3.v);
         }
+    }
+
+    /// The checks of the inputs that this law needs beyond each being finite; none
+    /// by default.
+    #[inline]
+    fn validate(_inputs: &GaitInputs) -> Result<(), ModelError> {
+        Ok(())
     }
 
     /// The lateral deflection y(X, t), m, of a law that imposes one; None for a law
@@ -126,6 +136,12 @@ macro_rules! laws {
                 match self {
                     $(GaitLaw::$variant => $description,)+
                 }
+            }
+
+            /// Every law's [`CurvatureLaw::validate`], in the order of their codes.
+            pub fn validate_inputs(inputs: &GaitInputs) -> Result<(), ModelError> {
+                $(<$module::$law<f64> as CurvatureLaw<f64>>::validate(inputs)?;)+
+                Ok(())
             }
 
             /// See [`CurvatureLaw::yaw_summary`].

@@ -4,9 +4,21 @@
 //! z = B E(X/L) sin(kX - phi - phi_p) (docs/model.md §3-D 3).
 use super::CurvatureLaw;
 use crate::gait::{AMPLITUDE, DIVE, ENVELOPE, Filters, PITCH_AMPLITUDE, PITCH_PHASE, Strain, TURN, Wave};
+use crate::ModelError;
 use crate::jet::Jet;
 use crate::math::Real;
 use crate::params::GaitInputs;
+
+/// Law 3's normalisation e0 + e1 + e2 = p(1) must be at least this fraction of
+/// |e0| + |e1| + |e2|, which bounds |E(s)| <= 1000 along the body (|p(s)| <= sum |e_i|
+/// on [0, 1]). Zero would make the law singular, and a sum that changed sign would
+/// pass through zero while filtered. The bound survives the filters: each filtered
+/// e_i is the same positively weighted average of its past inputs (the critically
+/// damped impulse response w^2 t e^{-wt} is positive, all filters share tau), so the
+/// filtered sum is that average of past sums, at least the fraction times the average
+/// of sum |e_i|, itself at least sum |filtered e_i|. Negating all three gives the same
+/// envelope, so requiring a positive sum loses nothing.
+pub const MIN_ENVELOPE_NORMALISATION: f64 = 1e-3;
 
 /// One bending plane's wave: the coefficients of sin and cos of the wave's angle are
 /// quadratics in s = X/L (constant term first), amplitude and normalisation included.
@@ -165,6 +177,23 @@ impl<T: Real> CurvatureLaw<T> for PolynomialEnvelope<T> {
                 self.yaw.value_at(s_rel, s, c),
             );
             (s, c) = (s * ch + c * sh, c * ch - s * sh);
+        }
+    }
+
+    /// The normalisation: see [`MIN_ENVELOPE_NORMALISATION`]. Checked whatever the
+    /// law in use (`GaitInputs::validate`), so that a switch of law can never meet a
+    /// singular envelope.
+    fn validate(inputs: &GaitInputs) -> Result<(), ModelError> {
+        let (e0, e1, e2) = (inputs.envelope_c0, inputs.envelope_c1, inputs.envelope_c2);
+        let sum = e0 + e1 + e2;
+        if sum >= MIN_ENVELOPE_NORMALISATION * (e0.abs() + e1.abs() + e2.abs()) && sum > 0.0 {
+            Ok(())
+        } else {
+            Err(ModelError::InvalidLawInputs(format!(
+                "gait.envelope_c0 = {e0}, gait.envelope_c1 = {e1}, gait.envelope_c2 = {e2}: \
+                 their sum (law 3's normalisation E(1)) must be > 0 and at least 1e-3 \
+                 (|c0| + |c1| + |c2|); negate all three for the same envelope"
+            )))
         }
     }
 

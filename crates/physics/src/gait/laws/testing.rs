@@ -2,9 +2,9 @@
 //! time derivatives against finite differences along the filters' own trajectories.
 use std::f64::consts::TAU;
 
+use super::control_points::CONTROL_POINTS;
 use crate::gait::*;
 use crate::jet::Jet;
-use crate::params::CONTROL_POINTS;
 
 /// The filter inputs of a gait with both planes active, under every law.
 pub fn both_planes() -> [f64; N_FILTERS] {
