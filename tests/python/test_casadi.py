@@ -109,9 +109,12 @@ def test_the_exact_jacobians_match_central_differences(dae, f, swimming):
     assert worst["x"] < 1e-5 and worst["u"] < 1e-5, worst
 
 
-def co_simulation(fmu_path, x_start_beats, inputs, rel_tol=1e-11):
+def co_simulation(fmu_path, x_start_beats, inputs, rel_tol=1e-12):
     """The state one period after `x_start_beats` beats of straight swimming, the
-    inputs set at that communication point, integrated by the FMU itself."""
+    inputs set at that communication point, integrated by the FMU itself. The central
+    differences below divide this run's integration error by 2 h = 2e-4: at rel_tol
+    1e-11, whose positions are held to the body length, that noise alone is 1.4e-5 of
+    the sensitivity; at 1e-12 the difference is 2.5e-6 (at 1e-13 round-off grows again)."""
     with Swimmer({**WARM, "solver.rel_tol": rel_tol, "solver.abs_tol": 1e-13}, fmu=fmu_path) as s:
         s.advance_to(x_start_beats * PERIOD)
         x = s.continuous_state()
