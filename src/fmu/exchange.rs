@@ -11,15 +11,15 @@
 //! Discrete parts: heading and roll are unwrapped at every accepted step
 //! (fmi2CompletedIntegratorStep) and at events; the cycle samples and metrics
 //! are taken at the phase events, so the importer's solver locates them.
-use crate::model::dynamics::state;
-use crate::model::gait::{self, N_FILTERS};
+use crate::model::dynamics::state::{self, Block};
+use crate::model::gait::N_FILTERS;
 use crate::model::layout::{Drives, GAIT_INPUTS, Start};
 use crate::model::outputs::Outputs;
 use crate::model::params::GaitInputs;
 use crate::model::swimmer::{Tangent, TangentEvaluation, TangentOf};
 use crate::model::{Params, Swimmer};
 
-use super::variables::{self, Access, Causality, VarType};
+use super::variables::{self, Access, Causality, Role, VarType};
 
 /// The number of continuous states.
 pub const STATES: usize = state::LEN;
@@ -30,14 +30,26 @@ pub const FIRST_DERIVATIVE: u32 = 400;
 /// Value reference of gait input k (`GaitInputs::to_array` order): FIRST_INPUT + k.
 pub const FIRST_INPUT: u32 = 100;
 
+/// The block of state `i` and `i`'s place in it; the callers pass states only.
+fn block_of(i: usize) -> (Block, usize) {
+    state::locate(i).unwrap_or_else(|| panic!("state {i} of {STATES}"))
+}
+
 /// Nominal magnitude of each state, so that a relative tolerance means
 /// something for states that pass through zero: 1 m, 0.1 m/s, 1 rad/s, 10 rad
 /// of phase (a few cycles), 1 for the quaternion, filters and energies.
 pub fn nominal(i: usize) -> f64 {
-    match i {
-        state::VELOCITY..state::ANGULAR_VELOCITY => 0.1,
-        state::PHASE => 10.0,
-        _ => 1.0,
+    match block_of(i).0 {
+        Block::VELOCITY => 0.1,
+        Block::PHASE => 10.0,
+        Block::POSITION
+        | Block::ORIENTATION
+        | Block::ANGULAR_VELOCITY
+        | Block::FILTER
+        | Block::FILTER_RATE
+        | Block::ENERGY_FLUID
+        | Block::ENERGY_ACTUATION
+        | Block::WATER_DISPLACEMENT => 1.0,
     }
 }
 
@@ -86,31 +98,59 @@ fn loads() -> Vec<u32> {
         .collect()
 }
 
+/// What the rate of a state takes, by block.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Rate {
+    /// The state is the integral of this one state.
+    IntegralOf(usize),
+    /// The quaternion turns with w0: the quaternion and w0.
+    Turning,
+    /// The rate of filter k follows its value, its rate and its input k
+    /// (through the filters' time constant).
+    Filter(usize),
+    /// The head's accelerations and the energies' rates (the powers): [`loads`].
+    Loads,
+}
+
+/// What the rate of state `i` takes, from the structure of the model: the
+/// positions, the phase, the filters and the water displacement are integrals
+/// of one state each (the velocity, the filter that drives the phase, the
+/// filter's rate, the filters that drive the water); the quaternion turns
+/// with w0; the filters' rates follow their filters; the rest are loads.
+fn rate(i: usize) -> Rate {
+    let (block, j) = block_of(i);
+    let nth_driving = |what: Drives| {
+        let k = filters_driving(what).nth(j);
+        state::FILTER + k.unwrap_or_else(|| panic!("a filter drives {what:?} component {j}"))
+    };
+    match block {
+        Block::POSITION => Rate::IntegralOf(state::VELOCITY + j),
+        Block::ORIENTATION => Rate::Turning,
+        Block::VELOCITY
+        | Block::ANGULAR_VELOCITY
+        | Block::ENERGY_FLUID
+        | Block::ENERGY_ACTUATION => Rate::Loads,
+        Block::PHASE => Rate::IntegralOf(nth_driving(Drives::Phase)),
+        Block::FILTER => Rate::IntegralOf(state::FILTER_RATE + j),
+        Block::FILTER_RATE => Rate::Filter(j),
+        Block::WATER_DISPLACEMENT => Rate::IntegralOf(nth_driving(Drives::Water)),
+    }
+}
+
 /// What the derivative of state `i` depends on, as value references of states
-/// (300..) and inputs (100..), from the structure of the model: positions,
-/// the filters and the water displacement are integrals of one state each; the
-/// quaternion turns with w0; the phase advances with the filtered frequency;
-/// the filters' rates follow their own value, rate and input; the head's
-/// accelerations and the energies' rates (the powers) depend on [`loads`].
+/// (300..) and inputs (100..), by what its rate takes ([`Rate`]).
 pub fn derivative_dependencies(i: usize) -> Vec<u32> {
-    match i {
-        state::POSITION..state::ORIENTATION => {
-            vec![state_of(i - state::POSITION + state::VELOCITY)]
-        }
-        state::ORIENTATION..state::VELOCITY => states(state::ORIENTATION..state::VELOCITY)
+    match rate(i) {
+        Rate::IntegralOf(j) => vec![state_of(j)],
+        Rate::Turning => states(state::ORIENTATION..state::VELOCITY)
             .chain(states(state::ANGULAR_VELOCITY..state::PHASE))
             .collect(),
-        state::PHASE => vec![state_of(state::FILTER + gait::FREQUENCY)],
-        _ if (state::FILTER..state::FILTER_RATE).contains(&i) => vec![state_of(i + N_FILTERS)],
-        _ if (state::FILTER_RATE..state::ENERGY_FLUID).contains(&i) => {
-            let k = i - state::FILTER_RATE;
-            vec![input_of(k), state_of(state::FILTER + k), state_of(i)]
-        }
-        _ if i >= state::WATER_DISPLACEMENT => vec![state_of(
-            state::FILTER + gait::CURRENT + (i - state::WATER_DISPLACEMENT),
-        )],
-        // Accelerations and powers.
-        _ => loads(),
+        Rate::Filter(k) => vec![
+            input_of(k),
+            state_of(state::FILTER + k),
+            state_of(state::FILTER_RATE + k),
+        ],
+        Rate::Loads => loads(),
     }
 }
 
@@ -176,68 +216,55 @@ pub fn output_dependencies(vr: u32) -> Option<Vec<u32>> {
             .chain(states(state::VELOCITY..state::PHASE))
             .chain(shape_value())
             .chain(shape_filters().map(|k| state_of(state::FILTER_RATE + k)))
-            .chain([state_of(state::FILTER + gait::FREQUENCY)])
+            .chain(filters_driving(Drives::Phase).map(|k| state_of(state::FILTER + k)))
             .collect(),
         Depends::Loads => loads(),
     };
     Some(deps)
 }
 
-/// The value reference of parameter `name` of the table.
-fn parameter(name: &str) -> u32 {
+/// The parameters whose declared role ([`Role`]) is `wanted`, by value reference.
+fn parameters_in(wanted: impl Fn(Role) -> bool) -> Vec<u32> {
     variables::variables()
         .iter()
-        .find(|v| v.name == name && v.causality == Causality::Parameter)
-        .unwrap_or_else(|| panic!("{name} is a parameter of the table"))
-        .value_reference
-}
-
-/// The parameters that place and launch the body (`initial.*`: they enter
-/// the initial state only) or steer the integrator (tolerances and largest
-/// step: they enter no value at an instant); every other parameter, the
-/// number of cells and `body.profile` among them, enters the right-hand side.
-fn enters_right_hand_side(v: &variables::Variable) -> bool {
-    const INTEGRATOR: [&str; 3] = ["solver.rel_tol", "solver.abs_tol", "solver.max_step"];
-    v.causality == Causality::Parameter
-        && !v.name.starts_with("initial.")
-        && !INTEGRATOR.contains(&v.name)
-}
-
-/// The parameters of [`enters_right_hand_side`], by value reference.
-fn model_parameters() -> impl Iterator<Item = u32> {
-    variables::variables()
-        .iter()
-        .filter(|v| enters_right_hand_side(v))
+        .filter(|v| v.role().is_some_and(&wanted))
         .map(|v| v.value_reference)
+        .collect()
+}
+
+/// The parameters that enter the right-hand side: those of the model (the
+/// number of cells and `body.profile` among them) and the filters' time
+/// constant; not those that place and launch the body (they enter the
+/// initial state only) or steer the integrator (they enter no value at an
+/// instant).
+fn model_parameters() -> Vec<u32> {
+    parameters_in(|role| matches!(role, Role::Model | Role::FilterTimeConstant))
 }
 
 /// What the initial value of state `i` depends on (the swimmer's initial
-/// state, `initial_state` in crates/physics/src/swimmer.rs): the position on `initial.x/y/z`, the
-/// orientation on the heading, pitch and roll, the velocity on those and the
-/// speed, each filter that starts at its input on that input; every other
-/// state starts at 0.
+/// state, `initial_state` in crates/physics/src/swimmer.rs), by the
+/// parameters' declared roles: the position on its component of the initial
+/// position, the orientation on the initial attitude, the velocity on that
+/// and the initial speed, each filter that starts at its input on that
+/// input; every other state starts at 0.
 fn initial_state_dependencies(i: usize) -> Vec<u32> {
-    let attitude = || ["initial.heading", "initial.pitch", "initial.roll"].map(parameter);
-    match i {
-        state::POSITION..state::ORIENTATION => {
-            vec![parameter(
-                ["initial.x", "initial.y", "initial.z"][i - state::POSITION],
-            )]
+    let (block, j) = block_of(i);
+    match block {
+        Block::POSITION => parameters_in(|role| role == Role::InitialPosition(j)),
+        Block::ORIENTATION => parameters_in(|role| role == Role::InitialAttitude),
+        Block::VELOCITY => {
+            parameters_in(|role| matches!(role, Role::InitialAttitude | Role::InitialSpeed))
         }
-        state::ORIENTATION..state::VELOCITY => attitude().to_vec(),
-        state::VELOCITY..state::ANGULAR_VELOCITY => {
-            let mut deps = attitude().to_vec();
-            deps.push(parameter("initial.speed"));
-            deps
-        }
-        _ if (state::FILTER..state::FILTER_RATE).contains(&i) => {
-            let k = i - state::FILTER;
-            match GAIT_INPUTS[k].start {
-                Start::Input => vec![input_of(k)],
-                Start::Zero => Vec::new(),
-            }
-        }
-        _ => Vec::new(),
+        Block::FILTER => match GAIT_INPUTS[j].start {
+            Start::Input => vec![input_of(j)],
+            Start::Zero => Vec::new(),
+        },
+        Block::ANGULAR_VELOCITY
+        | Block::PHASE
+        | Block::FILTER_RATE
+        | Block::ENERGY_FLUID
+        | Block::ENERGY_ACTUATION
+        | Block::WATER_DISPLACEMENT => Vec::new(),
     }
 }
 
@@ -270,10 +297,10 @@ pub fn initial_dependencies(vr: u32) -> Option<Vec<u32>> {
         initial_state_dependencies(i)
     } else if let Some(i) = index(FIRST_DERIVATIVE) {
         let mut deps = at_initialisation(derivative_dependencies(i));
-        if (state::FILTER_RATE..state::ENERGY_FLUID).contains(&i) {
-            deps.push(parameter("gait.time_constant"));
-        } else if derivative_dependencies(i) == loads() {
-            deps.extend(model_parameters());
+        match rate(i) {
+            Rate::Filter(_) => deps.extend(parameters_in(|role| role == Role::FilterTimeConstant)),
+            Rate::Loads => deps.extend(model_parameters()),
+            Rate::IntegralOf(_) | Rate::Turning => {}
         }
         deps
     } else {
@@ -417,6 +444,15 @@ pub fn directional_derivative(
 mod tests {
     use super::*;
 
+    /// The value reference of parameter `name` of the table.
+    fn parameter(name: &str) -> u32 {
+        variables::variables()
+            .iter()
+            .find(|v| v.name == name && v.causality == Causality::Parameter)
+            .unwrap_or_else(|| panic!("{name} is a parameter of the table"))
+            .value_reference
+    }
+
     /// Every initial unknown's value, in table order: states, derivatives, Real outputs.
     fn initial_unknowns(params: &Params, inputs: &GaitInputs) -> Vec<(u32, f64)> {
         let swimmer = Swimmer::new(params.clone(), *inputs).expect("a valid swimmer");
@@ -484,7 +520,7 @@ mod tests {
             for v in variables::variables() {
                 let (mut p, mut u) = (params.clone(), inputs);
                 match v.access {
-                    Access::Parameter { get, set } => {
+                    Access::Parameter { get, set, .. } => {
                         let value = nudged(v, get(&p));
                         set(&mut p, value)
                     }
@@ -513,6 +549,33 @@ mod tests {
         assert!(checked > 1000, "only {checked} moved unknowns were checked");
     }
 
+    /// Every state's rate is stated by its block: the phase advances with
+    /// the filtered frequency, the water moves with the filtered current, the
+    /// position with the velocity, and the head's accelerations take the loads.
+    #[test]
+    fn each_state_rate_follows_its_block() {
+        use crate::model::gait::{CURRENT, FREQUENCY};
+        let rates: Vec<Rate> = (0..STATES).map(rate).collect();
+        assert_eq!(
+            rates[state::PHASE],
+            Rate::IntegralOf(state::FILTER + FREQUENCY)
+        );
+        for c in 0..3 {
+            assert_eq!(
+                rates[state::WATER_DISPLACEMENT + c],
+                Rate::IntegralOf(state::FILTER + CURRENT + c)
+            );
+            assert_eq!(
+                rates[state::POSITION + c],
+                Rate::IntegralOf(state::VELOCITY + c)
+            );
+            assert_eq!(rates[state::ANGULAR_VELOCITY + c], Rate::Loads);
+        }
+        assert_eq!(rates[state::FILTER_RATE + 2], Rate::Filter(2));
+        assert_eq!(nominal(state::VELOCITY + 2), 0.1);
+        assert_eq!(nominal(state::PHASE), 10.0);
+    }
+
     /// The initial state takes its pose from `initial.*`, the filters that do
     /// not start at zero from their inputs, and nothing else.
     #[test]
@@ -522,10 +585,10 @@ mod tests {
             Some(vec![parameter("initial.z")])
         );
         assert_eq!(initial_dependencies(state_of(state::PHASE)), Some(vec![]));
-        let frequency = state_of(state::FILTER + gait::FREQUENCY);
+        let frequency = state_of(state::FILTER + crate::model::gait::FREQUENCY);
         assert_eq!(
             initial_dependencies(frequency),
-            Some(vec![input_of(gait::FREQUENCY)])
+            Some(vec![input_of(crate::model::gait::FREQUENCY)])
         );
         let acceleration = FIRST_DERIVATIVE + state::VELOCITY as u32;
         let deps = initial_dependencies(acceleration).expect("a derivative");

@@ -61,6 +61,27 @@ pub struct Texts {
     pub body_profile: String,
 }
 
+/// What a parameter enters, which is what the initial unknowns depend on it
+/// for (`fmu::exchange`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Role {
+    /// The right-hand side: the body, the fluid, the hydrodynamics, the gait
+    /// law, the number of cells.
+    Model,
+    /// The right-hand side, and alone among the parameters the filters'
+    /// rates: the filters' time constant.
+    FilterTimeConstant,
+    /// The integrator alone (tolerances, largest step): no value at an instant.
+    Integrator,
+    /// The initial state alone: component k (from 0) of the nose's position.
+    InitialPosition(usize),
+    /// The initial state alone: the head's attitude (its orientation, and so
+    /// the direction of the initial velocity).
+    InitialAttitude,
+    /// The initial state alone: the speed along the nose direction.
+    InitialSpeed,
+}
+
 /// How a variable is read and written. Parameters and inputs carry a setter;
 /// values are passed as f64 whatever the FMI type (integers and booleans are
 /// exact in f64), except Strings, which pass as text.
@@ -69,6 +90,7 @@ pub enum Access {
     Parameter {
         get: fn(&Params) -> f64,
         set: fn(&mut Params, f64),
+        role: Role,
     },
     Input {
         get: fn(&GaitInputs) -> f64,
@@ -83,6 +105,7 @@ pub enum Access {
     Text {
         get: fn(&Texts) -> &str,
         set: fn(&mut Texts, String),
+        role: Role,
     },
     /// Model exchange: continuous state `index` of the state vector.
     State { index: usize },
@@ -118,6 +141,17 @@ impl std::fmt::Debug for Variable {
 }
 
 impl Variable {
+    /// What a parameter enters; None for every other row.
+    pub fn role(&self) -> Option<Role> {
+        match self.access {
+            Access::Parameter { role, .. } | Access::Text { role, .. } => Some(role),
+            Access::Input { .. }
+            | Access::Output { .. }
+            | Access::State { .. }
+            | Access::Derivative { .. } => None,
+        }
+    }
+
     /// Whether `value` lies within the declared min/max (and is finite).
     pub fn in_range(&self, value: f64) -> bool {
         value.is_finite()
@@ -257,7 +291,7 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 ];
 
 macro_rules! param {
-    ($name:literal, $vr:literal, $ty:ident, $var:ident, $unit:expr, $min:expr, $max:expr, $desc:literal, $p:ident => $field:expr) => {
+    ($name:literal, $vr:literal, $role:expr, $ty:ident, $var:ident, $unit:expr, $min:expr, $max:expr, $desc:literal, $p:ident => $field:expr) => {
         Variable {
             name: $name,
             value_reference: $vr,
@@ -272,6 +306,7 @@ macro_rules! param {
             access: Access::Parameter {
                 get: |$p: &Params| $field as f64,
                 set: |$p: &mut Params, v: f64| $field = v as _,
+                role: $role,
             },
         }
     };
@@ -321,29 +356,29 @@ fn set_tail_force(p: &mut Params, v: f64) {
 
 /// The parameters' rows, in table order.
 static PARAMETERS: &[Variable] = &[
-    param!("body.length", 1, Real, Fixed, Some("m"), POS, LEN_MAX, "L: body length", p => p.body.length),
-    param!("body.head_length", 2, Real, Fixed, Some("m"), POS, LEN_MAX, "l_h: length of the half-ellipsoid head (< L)", p => p.body.head_length),
-    param!("body.head_half_width", 3, Real, Fixed, Some("m"), POS, LEN_MAX, "a_h: in-plane half-width at the end of the head", p => p.body.head_half_width),
-    param!("body.head_half_height", 4, Real, Fixed, Some("m"), POS, LEN_MAX, "b_h: vertical half-height at the end of the head", p => p.body.head_half_height),
-    param!("body.tail_half_width", 5, Real, Fixed, Some("m"), POS, LEN_MAX, "a_t: in-plane half-width at the tail tip", p => p.body.tail_half_width),
-    param!("body.tail_half_height", 6, Real, Fixed, Some("m"), POS, LEN_MAX, "b_t: vertical half-height at the tail tip", p => p.body.tail_half_height),
-    param!("body.density", 7, Real, Fixed, Some("kg/m3"), Some(1.0), Some(1e5), "rho_b: body density", p => p.body.density),
-    param!("fluid.density", 8, Real, Fixed, Some("kg/m3"), Some(1.0), Some(1e5), "rho: fluid density", p => p.fluid.density),
-    param!("fluid.kinematic_viscosity", 9, Real, Fixed, Some("m2/s"), Some(1e-9), Some(1.0), "nu: kinematic viscosity", p => p.fluid.kinematic_viscosity),
-    param!("hydro.cd2", 10, Real, Tunable, Some("1"), Some(0.0), Some(100.0), "C_d2: transverse drag coefficient", p => p.hydro.cd2),
-    param!("hydro.cp", 11, Real, Tunable, Some("1"), Some(0.0), Some(100.0), "C_p: nose pressure-drag coefficient", p => p.hydro.cp),
-    param!("hydro.k_axial", 12, Real, Fixed, Some("1"), Some(0.0), Some(10.0), "k: axial added-mass coefficient of the head", p => p.hydro.k_axial),
-    param!("hydro.re_transition", 13, Real, Fixed, Some("1"), Some(1.0), Some(1e12), "Re_tr: laminar/turbulent transition Reynolds number", p => p.hydro.re_transition),
-    param!("hydro.cf_laminar", 14, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Laminar friction law coefficient (Blasius 0.664); 0 switches it off", p => p.hydro.cf_laminar),
-    param!("hydro.cf_turbulent", 15, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Turbulent friction law coefficient (0.0592); 0 switches it off", p => p.hydro.cf_turbulent),
-    param!("gait.time_constant", 16, Real, Tunable, Some("s"), Some(1e-3), Some(100.0), "tau: time constant of the input filters", p => p.gait.time_constant),
-    param!("solver.rel_tol", 17, Real, Fixed, Some("1"), Some(1e-14), Some(0.1), "Relative tolerance of the integrator", p => p.solver.rel_tol),
-    param!("solver.abs_tol", 18, Real, Fixed, Some("1"), Some(1e-16), Some(0.1), "Absolute tolerance of the integrator", p => p.solver.abs_tol),
-    param!("solver.max_step", 19, Real, Fixed, Some("s"), Some(1e-6), Some(10.0), "Largest internal step", p => p.solver.max_step),
-    param!("initial.x", 20, Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose position x", p => p.initial.x),
-    param!("initial.y", 21, Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose position y", p => p.initial.y),
-    param!("initial.heading", 22, Real, Fixed, Some("rad"), Some(-1e3), Some(1e3), "Initial direction the nose points", p => p.initial.heading),
-    param!("initial.speed", 23, Real, Fixed, Some("m/s"), Some(-100.0), Some(100.0), "Initial speed along the nose direction, over ground, body straight", p => p.initial.speed),
+    param!("body.length", 1, Role::Model, Real, Fixed, Some("m"), POS, LEN_MAX, "L: body length", p => p.body.length),
+    param!("body.head_length", 2, Role::Model, Real, Fixed, Some("m"), POS, LEN_MAX, "l_h: length of the half-ellipsoid head (< L)", p => p.body.head_length),
+    param!("body.head_half_width", 3, Role::Model, Real, Fixed, Some("m"), POS, LEN_MAX, "a_h: in-plane half-width at the end of the head", p => p.body.head_half_width),
+    param!("body.head_half_height", 4, Role::Model, Real, Fixed, Some("m"), POS, LEN_MAX, "b_h: vertical half-height at the end of the head", p => p.body.head_half_height),
+    param!("body.tail_half_width", 5, Role::Model, Real, Fixed, Some("m"), POS, LEN_MAX, "a_t: in-plane half-width at the tail tip", p => p.body.tail_half_width),
+    param!("body.tail_half_height", 6, Role::Model, Real, Fixed, Some("m"), POS, LEN_MAX, "b_t: vertical half-height at the tail tip", p => p.body.tail_half_height),
+    param!("body.density", 7, Role::Model, Real, Fixed, Some("kg/m3"), Some(1.0), Some(1e5), "rho_b: body density", p => p.body.density),
+    param!("fluid.density", 8, Role::Model, Real, Fixed, Some("kg/m3"), Some(1.0), Some(1e5), "rho: fluid density", p => p.fluid.density),
+    param!("fluid.kinematic_viscosity", 9, Role::Model, Real, Fixed, Some("m2/s"), Some(1e-9), Some(1.0), "nu: kinematic viscosity", p => p.fluid.kinematic_viscosity),
+    param!("hydro.cd2", 10, Role::Model, Real, Tunable, Some("1"), Some(0.0), Some(100.0), "C_d2: transverse drag coefficient", p => p.hydro.cd2),
+    param!("hydro.cp", 11, Role::Model, Real, Tunable, Some("1"), Some(0.0), Some(100.0), "C_p: nose pressure-drag coefficient", p => p.hydro.cp),
+    param!("hydro.k_axial", 12, Role::Model, Real, Fixed, Some("1"), Some(0.0), Some(10.0), "k: axial added-mass coefficient of the head", p => p.hydro.k_axial),
+    param!("hydro.re_transition", 13, Role::Model, Real, Fixed, Some("1"), Some(1.0), Some(1e12), "Re_tr: laminar/turbulent transition Reynolds number", p => p.hydro.re_transition),
+    param!("hydro.cf_laminar", 14, Role::Model, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Laminar friction law coefficient (Blasius 0.664); 0 switches it off", p => p.hydro.cf_laminar),
+    param!("hydro.cf_turbulent", 15, Role::Model, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Turbulent friction law coefficient (0.0592); 0 switches it off", p => p.hydro.cf_turbulent),
+    param!("gait.time_constant", 16, Role::FilterTimeConstant, Real, Tunable, Some("s"), Some(1e-3), Some(100.0), "tau: time constant of the input filters", p => p.gait.time_constant),
+    param!("solver.rel_tol", 17, Role::Integrator, Real, Fixed, Some("1"), Some(1e-14), Some(0.1), "Relative tolerance of the integrator", p => p.solver.rel_tol),
+    param!("solver.abs_tol", 18, Role::Integrator, Real, Fixed, Some("1"), Some(1e-16), Some(0.1), "Absolute tolerance of the integrator", p => p.solver.abs_tol),
+    param!("solver.max_step", 19, Role::Integrator, Real, Fixed, Some("s"), Some(1e-6), Some(10.0), "Largest internal step", p => p.solver.max_step),
+    param!("initial.x", 20, Role::InitialPosition(0), Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose position x", p => p.initial.x),
+    param!("initial.y", 21, Role::InitialPosition(1), Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose position y", p => p.initial.y),
+    param!("initial.heading", 22, Role::InitialAttitude, Real, Fixed, Some("rad"), Some(-1e3), Some(1e3), "Initial direction the nose points", p => p.initial.heading),
+    param!("initial.speed", 23, Role::InitialSpeed, Real, Fixed, Some("m/s"), Some(-100.0), Some(100.0), "Initial speed along the nose direction, over ground, body straight", p => p.initial.speed),
     Variable {
         name: "gait.law",
         value_reference: 24,
@@ -358,9 +393,10 @@ static PARAMETERS: &[Variable] = &[
         access: Access::Parameter {
             get: law_code,
             set: set_law,
+            role: Role::Model,
         },
     },
-    param!("solver.cells", 25, Integer, Fixed, None, Some(8.0), Some(4000.0), "N: number of cells along the body", p => p.solver.cells),
+    param!("solver.cells", 25, Role::Model, Integer, Fixed, None, Some(8.0), Some(4000.0), "N: number of cells along the body", p => p.solver.cells),
     Variable {
         name: "hydro.tail_force",
         value_reference: 26,
@@ -375,13 +411,14 @@ static PARAMETERS: &[Variable] = &[
         access: Access::Parameter {
             get: tail_force,
             set: set_tail_force,
+            role: Role::Model,
         },
     },
-    param!("fluid.gravity", 27, Real, Fixed, Some("m/s2"), Some(0.0), Some(100.0), "g: gravity is -g e3 (e3 up)", p => p.fluid.gravity),
-    param!("body.ballast_offset", 28, Real, Fixed, Some("m"), Some(-1.0), Some(1.0), "delta: the sections' mass centres lie this far below the backbone (ballast; smaller than the half-height)", p => p.body.ballast_offset),
-    param!("initial.z", 29, Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose height z (e3 up)", p => p.initial.z),
-    param!("initial.pitch", 30, Real, Fixed, Some("rad"), Some(-std::f64::consts::FRAC_PI_2), Some(std::f64::consts::FRAC_PI_2), "Initial pitch of the nose direction, nose up positive", p => p.initial.pitch),
-    param!("initial.roll", 31, Real, Fixed, Some("rad"), Some(-1e3), Some(1e3), "Initial roll about the nose direction, right side down positive", p => p.initial.roll),
+    param!("fluid.gravity", 27, Role::Model, Real, Fixed, Some("m/s2"), Some(0.0), Some(100.0), "g: gravity is -g e3 (e3 up)", p => p.fluid.gravity),
+    param!("body.ballast_offset", 28, Role::Model, Real, Fixed, Some("m"), Some(-1.0), Some(1.0), "delta: the sections' mass centres lie this far below the backbone (ballast; smaller than the half-height)", p => p.body.ballast_offset),
+    param!("initial.z", 29, Role::InitialPosition(2), Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose height z (e3 up)", p => p.initial.z),
+    param!("initial.pitch", 30, Role::InitialAttitude, Real, Fixed, Some("rad"), Some(-std::f64::consts::FRAC_PI_2), Some(std::f64::consts::FRAC_PI_2), "Initial pitch of the nose direction, nose up positive", p => p.initial.pitch),
+    param!("initial.roll", 31, Role::InitialAttitude, Real, Fixed, Some("rad"), Some(-1e3), Some(1e3), "Initial roll about the nose direction, right side down positive", p => p.initial.roll),
     Variable {
         name: "body.profile",
         value_reference: 41,
@@ -396,9 +433,10 @@ static PARAMETERS: &[Variable] = &[
         access: Access::Text {
             get: |t: &Texts| t.body_profile.as_str(),
             set: |t: &mut Texts, v: String| t.body_profile = v,
+            role: Role::Model,
         },
     },
-    param!("hydro.cf_scale", 40, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Multiplier of the friction law C_f (both regimes), fitted by eel calibrate", p => p.hydro.cf_scale),
+    param!("hydro.cf_scale", 40, Role::Model, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Multiplier of the friction law C_f (both regimes), fitted by eel calibrate", p => p.hydro.cf_scale),
 ];
 
 /// The outputs' rows, in table order.
@@ -635,7 +673,7 @@ mod tests {
                     v.name
                 );
             }
-            if let Access::Parameter { get, set } = v.access {
+            if let Access::Parameter { get, set, .. } = v.access {
                 let mut p = Params::default();
                 let x = get(&p);
                 set(&mut p, x);
@@ -737,6 +775,35 @@ mod tests {
             find(VarType::Real, rate).unwrap().name,
             "state.filter_rate.curvature[1]"
         );
+    }
+
+    /// Every role the initial dependencies are derived from is declared by
+    /// the parameters it stands for: one per component of the initial
+    /// position, the initial speed and the filters' time constant, three for
+    /// the attitude (heading, pitch, roll); and every parameter has a role.
+    #[test]
+    fn each_role_is_declared_by_its_parameters() {
+        let count = |role: Role| {
+            variables()
+                .iter()
+                .filter(|v| v.role() == Some(role))
+                .count()
+        };
+        for k in 0..3 {
+            assert_eq!(count(Role::InitialPosition(k)), 1, "component {k}");
+        }
+        assert_eq!(count(Role::InitialAttitude), 3);
+        assert_eq!(count(Role::InitialSpeed), 1);
+        assert_eq!(count(Role::FilterTimeConstant), 1);
+        assert_eq!(count(Role::Integrator), 3);
+        for v in variables() {
+            assert_eq!(
+                v.role().is_some(),
+                v.causality == Causality::Parameter,
+                "{}",
+                v.name
+            );
+        }
     }
 
     /// The outputs that change only at events are the discrete ones.

@@ -250,10 +250,17 @@ macro_rules! state_blocks {
         pub mod state {
             use super::{Elements::*, StateBlock, Unit::*, NUMBERED};
 
+            /// The blocks, named as their index constants: a `match` on it
+            /// must state something of every block, so a new block is not
+            /// forgotten (what its rate depends on, for one).
             #[allow(non_camel_case_types, clippy::upper_case_acronyms)]
-            enum Block {
+            #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+            pub enum Block {
                 $($index,)*
             }
+
+            /// Every block's name, in order (`BLOCKS[k]` is `ORDER[k]`).
+            pub const ORDER: &[Block] = &[$(Block::$index),*];
 
             /// Every block, in order.
             pub const BLOCKS: &[StateBlock] = &[$(StateBlock {
@@ -280,6 +287,19 @@ macro_rules! state_blocks {
 
             /// The number of states.
             pub const LEN: usize = offset(BLOCKS.len());
+
+            /// The block that holds state `i`, and `i`'s place within it;
+            /// None past the last state.
+            pub const fn locate(i: usize) -> Option<(Block, usize)> {
+                if i >= LEN {
+                    return None;
+                }
+                let mut k = BLOCKS.len() - 1;
+                while offset(k) > i {
+                    k -= 1;
+                }
+                Some((ORDER[k], i - offset(k)))
+            }
         }
     };
 }
@@ -365,6 +385,26 @@ mod tests {
         assert_eq!(names[state::FILTER_RATE + CURRENT], "filter_rate.current_x");
         assert_eq!(names[state::WATER_DISPLACEMENT], "water[1]");
         assert_eq!(state::FILTER_RATE - state::FILTER, N_FILTERS);
+    }
+
+    /// Every state lies in one declared block, at its place there, and the
+    /// names of the blocks are in declaration order.
+    #[test]
+    fn each_state_is_located_in_its_block() {
+        assert_eq!(state::ORDER.len(), state::BLOCKS.len());
+        let mut i = 0;
+        for (&block, declared) in state::ORDER.iter().zip(state::BLOCKS) {
+            for j in 0..declared.elements.count() {
+                assert_eq!(state::locate(i), Some((block, j)), "state {i}");
+                i += 1;
+            }
+        }
+        assert_eq!(i, state::LEN);
+        assert_eq!(state::locate(state::LEN), None);
+        assert_eq!(
+            state::locate(state::FILTER_RATE + CURRENT),
+            Some((state::Block::FILTER_RATE, CURRENT))
+        );
     }
 
     #[test]
