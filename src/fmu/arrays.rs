@@ -5,7 +5,11 @@
 //! from the rows, so the two views cannot disagree.
 use std::sync::OnceLock;
 
-use super::variables::{self, Variable};
+use crate::model::layout::CONTROL_CURVATURE;
+use crate::model::params::CONTROL_POINTS;
+
+use super::exchange::FIRST_INPUT;
+use super::variables::{self, VarType, Variable};
 
 /// The independent variable FMI 3 requires (`time`, s): value reference 0,
 /// unused by the table. The FMI 3 front end answers it with the instance time.
@@ -29,60 +33,61 @@ pub struct ArrayVariable {
     pub element_references: Vec<u32>,
 }
 
-/// Name, value reference and description of each array variable (value
-/// references 500 on, unused by the scalar rows).
-const DECLARED: &[(&str, u32, &str)] = &[
-    (
-        "torque.bending",
-        500,
-        "Bending moments C at X = 0.1 L, 0.2 L, ..., 0.9 L",
-    ),
-    (
-        "torque.pitch_bending",
-        501,
-        "Bending moments in the vertical plane C.t2 at X = 0.1 L, 0.2 L, ..., 0.9 L",
-    ),
-    (
-        "torque.torsion",
-        502,
-        "Torsional moments C.t1 at X = 0.1 L, 0.2 L, ..., 0.9 L",
-    ),
-    (
-        "gait.curvature",
-        503,
-        "Law 4: yaw-plane curvatures at the eight control points X = 0, L/7, ..., L, interpolated by a not-a-knot cubic spline",
-    ),
-];
+/// The value reference of the first array variable; the station groups'
+/// follow in their order, then the control curvatures (value references 500
+/// on, unused by the scalar rows).
+const FIRST_ARRAY: u32 = 500;
 
-/// The rows `name[1]`, `name[2]`, ... of the table, in that order.
-fn element_rows(name: &str) -> Vec<&'static Variable> {
-    let mut rows = Vec::new();
-    while let Some(row) = variables::variables()
-        .iter()
-        .find(|v| v.name == format!("{name}[{}]", rows.len() + 1))
-    {
-        rows.push(row);
+/// The law-4 curvatures' description as one array.
+const CONTROL_CURVATURE_DESCRIPTION: &str = "Law 4: yaw-plane curvatures at the eight control points X = 0, L/7, ..., L, interpolated by a not-a-knot cubic spline";
+
+/// The array of the rows with value references `elements`, named after its
+/// first element (`name[1]`).
+fn array_of_rows(
+    value_reference: u32,
+    description: &'static str,
+    elements: impl Iterator<Item = u32>,
+) -> ArrayVariable {
+    let elements: Vec<&'static Variable> = elements
+        .map(|vr| {
+            variables::find(VarType::Real, vr)
+                .unwrap_or_else(|| panic!("value reference {vr} is a Real row"))
+        })
+        .collect();
+    let name = elements[0]
+        .name
+        .strip_suffix("[1]")
+        .unwrap_or_else(|| panic!("{} is the first element of an array", elements[0].name));
+    ArrayVariable {
+        name,
+        value_reference,
+        description,
+        element_references: elements.iter().map(|v| v.value_reference).collect(),
+        elements,
     }
-    rows
 }
 
-/// Every array variable.
+/// Every array variable: one per group of bending stations
+/// ([`variables::STATION_GROUPS`]), and the law-4 curvatures (the layout's
+/// `CONTROL_CURVATURE` inputs).
 pub fn arrays() -> &'static [ArrayVariable] {
     static ARRAYS: OnceLock<Vec<ArrayVariable>> = OnceLock::new();
     ARRAYS.get_or_init(|| {
-        DECLARED
-            .iter()
-            .map(|&(name, value_reference, description)| {
-                let elements = element_rows(name);
-                ArrayVariable {
-                    name,
-                    value_reference,
-                    description,
-                    element_references: elements.iter().map(|v| v.value_reference).collect(),
-                    elements,
-                }
+        let stations = variables::STATION_GROUPS.iter().zip(FIRST_ARRAY..);
+        let mut arrays: Vec<ArrayVariable> = stations
+            .map(|(group, value_reference)| {
+                let description = Box::leak(group.whole_description().into_boxed_str());
+                array_of_rows(value_reference, description, group.value_references())
             })
-            .collect()
+            .collect();
+        let curvatures =
+            (CONTROL_CURVATURE..CONTROL_CURVATURE + CONTROL_POINTS).map(|k| FIRST_INPUT + k as u32);
+        arrays.push(array_of_rows(
+            FIRST_ARRAY + arrays.len() as u32,
+            CONTROL_CURVATURE_DESCRIPTION,
+            curvatures,
+        ));
+        arrays
     })
 }
 
@@ -124,6 +129,33 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Each array's k-th element is the row `name[k]`, and the arrays are
+    /// the declared groups: the three of the bending stations and the control
+    /// curvatures.
+    #[test]
+    fn each_array_gathers_its_group_in_order() {
+        let names: Vec<&str> = arrays().iter().map(|a| a.name).collect();
+        assert_eq!(
+            names,
+            [
+                "torque.bending",
+                "torque.pitch_bending",
+                "torque.torsion",
+                "gait.curvature"
+            ]
+        );
+        for a in arrays() {
+            for (k, e) in a.elements.iter().enumerate() {
+                assert_eq!(e.name, format!("{}[{}]", a.name, k + 1));
+            }
+        }
+        assert_eq!(
+            arrays()[0].description,
+            "Bending moments C at X = 0.1 L, 0.2 L, ..., 0.9 L"
+        );
+        assert_eq!(find(503).map(|a| a.elements.len()), Some(CONTROL_POINTS));
     }
 
     #[test]

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::dynamics::state;
 use crate::model::layout::{self, GAIT_INPUTS, GaitInput, StateElement};
-use crate::model::outputs::Outputs;
+use crate::model::outputs::{BENDING_STATIONS, Outputs};
 use crate::model::params::{GaitInputs, GaitLaw, Params};
 
 use super::exchange::Depends;
@@ -439,7 +439,7 @@ static PARAMETERS: &[Variable] = &[
     param!("hydro.cf_scale", 40, Role::Model, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Multiplier of the friction law C_f (both regimes), fitted by eel calibrate", p => p.hydro.cf_scale),
 ];
 
-/// The outputs' rows, in table order.
+/// The outputs' rows but the station groups' ([`STATION_GROUPS`]), in value-reference order.
 static OUTPUTS: &[Variable] = &[
     output!("head.x", 200, Real, Continuous, Some("m"), "Nose position x", On::State(state::POSITION), o => o.head_x),
     output!("head.y", 201, Real, Continuous, Some("m"), "Nose position y", On::State(state::POSITION + 1), o => o.head_y),
@@ -462,15 +462,6 @@ static OUTPUTS: &[Variable] = &[
     output!("cycle.mean_power", 218, Real, Discrete, Some("W"), "Mean fluid power over the last completed cycle (0 before)", On::Events, o => o.cycle_mean_power),
     output!("cycle.efficiency", 219, Real, Discrete, Some("1"), "eta_f over the last completed cycle (0 before)", On::Events, o => o.cycle_efficiency),
     output!("cycle.strouhal", 220, Real, Discrete, Some("1"), "Strouhal number over the last completed cycle (0 before)", On::Events, o => o.cycle_strouhal),
-    output!("torque.bending[1]", 221, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.1 L", On::Loads, o => o.bending[0]),
-    output!("torque.bending[2]", 222, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.2 L", On::Loads, o => o.bending[1]),
-    output!("torque.bending[3]", 223, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.3 L", On::Loads, o => o.bending[2]),
-    output!("torque.bending[4]", 224, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.4 L", On::Loads, o => o.bending[3]),
-    output!("torque.bending[5]", 225, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.5 L", On::Loads, o => o.bending[4]),
-    output!("torque.bending[6]", 226, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.6 L", On::Loads, o => o.bending[5]),
-    output!("torque.bending[7]", 227, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.7 L", On::Loads, o => o.bending[6]),
-    output!("torque.bending[8]", 228, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.8 L", On::Loads, o => o.bending[7]),
-    output!("torque.bending[9]", 229, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.9 L", On::Loads, o => o.bending[8]),
     output!("head.z", 230, Real, Continuous, Some("m"), "Nose height z (e3 up)", On::State(state::POSITION + 2), o => o.head_z),
     output!("head.vz", 231, Real, Continuous, Some("m/s"), "Nose velocity z over ground, world frame", On::State(state::VELOCITY + 2), o => o.head_vz),
     output!("head.pitch", 232, Real, Continuous, Some("rad"), "Pitch of the nose direction, asin(n.e3), nose up positive", On::Attitude, o => o.pitch),
@@ -482,25 +473,115 @@ static OUTPUTS: &[Variable] = &[
     output!("energy.kinetic", 238, Real, Continuous, Some("J"), "KE: kinetic energy of the body, over ground", On::KineticEnergy, o => o.kinetic_energy),
     output!("head.speed_through_water", 239, Real, Continuous, Some("m/s"), "|V0 - U_c|: the nose's speed through the water", On::SpeedThroughWater, o => o.speed_through_water),
     output!("cycle.mean_ground_speed", 240, Real, Discrete, Some("m/s"), "Mean speed over ground over the last completed cycle (0 before)", On::Events, o => o.cycle_mean_ground_speed),
-    output!("torque.pitch_bending[1]", 241, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.1 L", On::Loads, o => o.pitch_bending[0]),
-    output!("torque.pitch_bending[2]", 242, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.2 L", On::Loads, o => o.pitch_bending[1]),
-    output!("torque.pitch_bending[3]", 243, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.3 L", On::Loads, o => o.pitch_bending[2]),
-    output!("torque.pitch_bending[4]", 244, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.4 L", On::Loads, o => o.pitch_bending[3]),
-    output!("torque.pitch_bending[5]", 245, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.5 L", On::Loads, o => o.pitch_bending[4]),
-    output!("torque.pitch_bending[6]", 246, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.6 L", On::Loads, o => o.pitch_bending[5]),
-    output!("torque.pitch_bending[7]", 247, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.7 L", On::Loads, o => o.pitch_bending[6]),
-    output!("torque.pitch_bending[8]", 248, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.8 L", On::Loads, o => o.pitch_bending[7]),
-    output!("torque.pitch_bending[9]", 249, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.9 L", On::Loads, o => o.pitch_bending[8]),
-    output!("torque.torsion[1]", 250, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.1 L", On::Loads, o => o.torsion[0]),
-    output!("torque.torsion[2]", 251, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.2 L", On::Loads, o => o.torsion[1]),
-    output!("torque.torsion[3]", 252, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.3 L", On::Loads, o => o.torsion[2]),
-    output!("torque.torsion[4]", 253, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.4 L", On::Loads, o => o.torsion[3]),
-    output!("torque.torsion[5]", 254, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.5 L", On::Loads, o => o.torsion[4]),
-    output!("torque.torsion[6]", 255, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.6 L", On::Loads, o => o.torsion[5]),
-    output!("torque.torsion[7]", 256, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.7 L", On::Loads, o => o.torsion[6]),
-    output!("torque.torsion[8]", 257, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.8 L", On::Loads, o => o.torsion[7]),
-    output!("torque.torsion[9]", 258, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.9 L", On::Loads, o => o.torsion[8]),
 ];
+
+/// Readers of an array of internal moments, one per bending station: the
+/// array's type makes the list follow `BENDING_STATIONS`.
+macro_rules! per_station {
+    ($field:ident) => {{
+        fn at<const K: usize>(o: &Outputs) -> f64 {
+            o.$field[K]
+        }
+        [
+            at::<0>, at::<1>, at::<2>, at::<3>, at::<4>, at::<5>, at::<6>, at::<7>, at::<8>,
+        ]
+    }};
+}
+
+/// A group of outputs, one per bending station (`name[1]`, `name[2]`, ...,
+/// value references `first`, `first + 1`, ...): the internal moments along the body.
+pub struct StationGroup {
+    pub name: &'static str,
+    pub first: u32,
+    /// `{}` stands for the station, `X = 0.1 L` (or all the stations, in the
+    /// group's description).
+    pub description: &'static str,
+    /// The group as a whole, with `{}` as in `description`.
+    pub group_description: &'static str,
+    pub get: [fn(&Outputs) -> f64; BENDING_STATIONS],
+}
+
+/// The internal moments at the bending stations.
+pub static STATION_GROUPS: [StationGroup; 3] = [
+    StationGroup {
+        name: "torque.bending",
+        first: 221,
+        description: "Bending moment C at {}",
+        group_description: "Bending moments C at {}",
+        get: per_station!(bending),
+    },
+    StationGroup {
+        name: "torque.pitch_bending",
+        first: 241,
+        description: "Bending moment in the vertical plane C.t2 at {}",
+        group_description: "Bending moments in the vertical plane C.t2 at {}",
+        get: per_station!(pitch_bending),
+    },
+    StationGroup {
+        name: "torque.torsion",
+        first: 250,
+        description: "Torsional moment C.t1 at {}",
+        group_description: "Torsional moments C.t1 at {}",
+        get: per_station!(torsion),
+    },
+];
+
+/// Station k (from 0) as a fraction of the body length: the stations split
+/// the body into `BENDING_STATIONS + 1` equal parts.
+fn station_fraction(k: usize) -> f64 {
+    (k + 1) as f64 / (BENDING_STATIONS + 1) as f64
+}
+
+impl StationGroup {
+    /// The value references of its rows, station by station.
+    pub fn value_references(&self) -> impl Iterator<Item = u32> + '_ {
+        (0..BENDING_STATIONS).map(|k| self.first + k as u32)
+    }
+
+    /// Its description as a whole: every station, `X = 0.1 L, 0.2 L, ..., 0.9 L`.
+    pub fn whole_description(&self) -> String {
+        let x = |k: usize| format!("{} L", station_fraction(k));
+        let all = format!("X = {}, {}, ..., {}", x(0), x(1), x(BENDING_STATIONS - 1));
+        self.group_description.replace("{}", &all)
+    }
+
+    /// Its rows, station by station.
+    fn rows(&self) -> impl Iterator<Item = Variable> + '_ {
+        self.value_references()
+            .zip(self.get)
+            .enumerate()
+            .map(|(k, (value_reference, get))| Variable {
+                name: kept(format!("{}[{}]", self.name, k + 1)),
+                value_reference,
+                var_type: VarType::Real,
+                causality: Causality::Output,
+                variability: Variability::Continuous,
+                start: None,
+                unit: Some("N.m"),
+                min: None,
+                max: None,
+                description: kept(
+                    self.description
+                        .replace("{}", &format!("X = {} L", station_fraction(k))),
+                ),
+                access: Access::Output {
+                    get,
+                    depends: On::Loads,
+                },
+            })
+    }
+}
+
+/// The outputs: the rows above and the station groups', in value-reference order.
+fn outputs() -> Vec<Variable> {
+    let mut rows: Vec<Variable> = OUTPUTS
+        .iter()
+        .copied()
+        .chain(STATION_GROUPS.iter().flat_map(StationGroup::rows))
+        .collect();
+    rows.sort_by_key(|v| v.value_reference);
+    rows
+}
 
 /// The row of gait input `k` (filter order): value reference FIRST_INPUT + k.
 fn input_row(k: usize, input: &GaitInput) -> Variable {
@@ -571,7 +652,7 @@ fn table() -> Vec<Variable> {
         .iter()
         .copied()
         .chain(inputs)
-        .chain(OUTPUTS.iter().copied())
+        .chain(outputs())
         .chain(state_rows)
         .chain(derivative_rows)
         .collect()
@@ -804,6 +885,30 @@ mod tests {
                 v.name
             );
         }
+    }
+
+    /// Each station group's row k reads station k of its array of moments,
+    /// at the value reference `first + k`, named `name[k + 1]`.
+    #[test]
+    fn each_station_row_reads_its_station() {
+        let mut o = Outputs::default();
+        for k in 0..BENDING_STATIONS {
+            o.bending[k] = 1.0 + k as f64;
+            o.pitch_bending[k] = 100.0 + k as f64;
+            o.torsion[k] = 200.0 + k as f64;
+        }
+        for (group, base) in STATION_GROUPS.iter().zip([1.0, 100.0, 200.0]) {
+            for k in 0..BENDING_STATIONS {
+                let row = find(VarType::Real, group.first + k as u32).expect("a station row");
+                assert_eq!(row.name, format!("{}[{}]", group.name, k + 1));
+                let Access::Output { get, depends } = row.access else {
+                    panic!("{} is not an output", row.name);
+                };
+                assert_eq!((get(&o), depends), (base + k as f64, On::Loads));
+            }
+        }
+        let row = find(VarType::Real, 223).unwrap();
+        assert_eq!(row.description, "Bending moment C at X = 0.3 L");
     }
 
     /// The outputs that change only at events are the discrete ones.
