@@ -4,8 +4,10 @@
 //! names, units and descriptions of the states all follow from the two
 //! declarations. A new gait input is one row of `gait_inputs!` (and its field
 //! of [`GaitInputs`]); a new block of states is one row of `state_blocks!`;
-//! then its physics. The FMU's variable table and dependencies are derived
-//! from these declarations too (src/fmu/variables.rs, src/fmu/exchange.rs).
+//! then its physics, and what its rate depends on wherever a `match` on
+//! [`state::Block`] asks for it (it fails to compile until then). The FMU's
+//! variable table and dependencies are derived from these declarations too
+//! (src/fmu/variables.rs, src/fmu/exchange.rs).
 use super::params::GaitInputs;
 
 /// Where a filter starts (docs/model.md §3): at 0, so that the body starts
