@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::dynamics::state;
 use crate::model::layout::{self, GAIT_INPUTS, GaitInput, StateElement};
-use crate::model::outputs::Outputs;
+use crate::model::outputs::{BENDING_STATIONS, Outputs};
 use crate::model::params::{GaitInputs, GaitLaw, Params};
 
 use super::exchange::Depends;
@@ -61,6 +61,27 @@ pub struct Texts {
     pub body_profile: String,
 }
 
+/// What a parameter enters, which is what the initial unknowns depend on it
+/// for (`fmu::exchange`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Role {
+    /// The right-hand side: the body, the fluid, the hydrodynamics, the gait
+    /// law, the number of cells.
+    Model,
+    /// The right-hand side, and alone among the parameters the filters'
+    /// rates: the filters' time constant.
+    FilterTimeConstant,
+    /// The integrator alone (tolerances, largest step): no value at an instant.
+    Integrator,
+    /// The initial state alone: component k (from 0) of the nose's position.
+    InitialPosition(usize),
+    /// The initial state alone: the head's attitude (its orientation, and so
+    /// the direction of the initial velocity).
+    InitialAttitude,
+    /// The initial state alone: the speed along the nose direction.
+    InitialSpeed,
+}
+
 /// How a variable is read and written. Parameters and inputs carry a setter;
 /// values are passed as f64 whatever the FMI type (integers and booleans are
 /// exact in f64), except Strings, which pass as text.
@@ -69,6 +90,7 @@ pub enum Access {
     Parameter {
         get: fn(&Params) -> f64,
         set: fn(&mut Params, f64),
+        role: Role,
     },
     Input {
         get: fn(&GaitInputs) -> f64,
@@ -83,6 +105,7 @@ pub enum Access {
     Text {
         get: fn(&Texts) -> &str,
         set: fn(&mut Texts, String),
+        role: Role,
     },
     /// Model exchange: continuous state `index` of the state vector.
     State { index: usize },
@@ -118,6 +141,17 @@ impl std::fmt::Debug for Variable {
 }
 
 impl Variable {
+    /// What a parameter enters; None for every other row.
+    pub fn role(&self) -> Option<Role> {
+        match self.access {
+            Access::Parameter { role, .. } | Access::Text { role, .. } => Some(role),
+            Access::Input { .. }
+            | Access::Output { .. }
+            | Access::State { .. }
+            | Access::Derivative { .. } => None,
+        }
+    }
+
     /// Whether `value` lies within the declared min/max (and is finite).
     pub fn in_range(&self, value: f64) -> bool {
         value.is_finite()
@@ -257,7 +291,7 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 ];
 
 macro_rules! param {
-    ($name:literal, $vr:literal, $ty:ident, $var:ident, $unit:expr, $min:expr, $max:expr, $desc:literal, $p:ident => $field:expr) => {
+    ($name:literal, $vr:literal, $role:expr, $ty:ident, $var:ident, $unit:expr, $min:expr, $max:expr, $desc:literal, $p:ident => $field:expr) => {
         Variable {
             name: $name,
             value_reference: $vr,
@@ -272,6 +306,7 @@ macro_rules! param {
             access: Access::Parameter {
                 get: |$p: &Params| $field as f64,
                 set: |$p: &mut Params, v: f64| $field = v as _,
+                role: $role,
             },
         }
     };
@@ -321,29 +356,29 @@ fn set_tail_force(p: &mut Params, v: f64) {
 
 /// The parameters' rows, in table order.
 static PARAMETERS: &[Variable] = &[
-    param!("body.length", 1, Real, Fixed, Some("m"), POS, LEN_MAX, "L: body length", p => p.body.length),
-    param!("body.head_length", 2, Real, Fixed, Some("m"), POS, LEN_MAX, "l_h: length of the half-ellipsoid head (< L)", p => p.body.head_length),
-    param!("body.head_half_width", 3, Real, Fixed, Some("m"), POS, LEN_MAX, "a_h: in-plane half-width at the end of the head", p => p.body.head_half_width),
-    param!("body.head_half_height", 4, Real, Fixed, Some("m"), POS, LEN_MAX, "b_h: vertical half-height at the end of the head", p => p.body.head_half_height),
-    param!("body.tail_half_width", 5, Real, Fixed, Some("m"), POS, LEN_MAX, "a_t: in-plane half-width at the tail tip", p => p.body.tail_half_width),
-    param!("body.tail_half_height", 6, Real, Fixed, Some("m"), POS, LEN_MAX, "b_t: vertical half-height at the tail tip", p => p.body.tail_half_height),
-    param!("body.density", 7, Real, Fixed, Some("kg/m3"), Some(1.0), Some(1e5), "rho_b: body density", p => p.body.density),
-    param!("fluid.density", 8, Real, Fixed, Some("kg/m3"), Some(1.0), Some(1e5), "rho: fluid density", p => p.fluid.density),
-    param!("fluid.kinematic_viscosity", 9, Real, Fixed, Some("m2/s"), Some(1e-9), Some(1.0), "nu: kinematic viscosity", p => p.fluid.kinematic_viscosity),
-    param!("hydro.cd2", 10, Real, Tunable, Some("1"), Some(0.0), Some(100.0), "C_d2: transverse drag coefficient", p => p.hydro.cd2),
-    param!("hydro.cp", 11, Real, Tunable, Some("1"), Some(0.0), Some(100.0), "C_p: nose pressure-drag coefficient", p => p.hydro.cp),
-    param!("hydro.k_axial", 12, Real, Fixed, Some("1"), Some(0.0), Some(10.0), "k: axial added-mass coefficient of the head", p => p.hydro.k_axial),
-    param!("hydro.re_transition", 13, Real, Fixed, Some("1"), Some(1.0), Some(1e12), "Re_tr: laminar/turbulent transition Reynolds number", p => p.hydro.re_transition),
-    param!("hydro.cf_laminar", 14, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Laminar friction law coefficient (Blasius 0.664); 0 switches it off", p => p.hydro.cf_laminar),
-    param!("hydro.cf_turbulent", 15, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Turbulent friction law coefficient (0.0592); 0 switches it off", p => p.hydro.cf_turbulent),
-    param!("gait.time_constant", 16, Real, Tunable, Some("s"), Some(1e-3), Some(100.0), "tau: time constant of the input filters", p => p.gait.time_constant),
-    param!("solver.rel_tol", 17, Real, Fixed, Some("1"), Some(1e-14), Some(0.1), "Relative tolerance of the integrator", p => p.solver.rel_tol),
-    param!("solver.abs_tol", 18, Real, Fixed, Some("1"), Some(1e-16), Some(0.1), "Absolute tolerance of the integrator", p => p.solver.abs_tol),
-    param!("solver.max_step", 19, Real, Fixed, Some("s"), Some(1e-6), Some(10.0), "Largest internal step", p => p.solver.max_step),
-    param!("initial.x", 20, Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose position x", p => p.initial.x),
-    param!("initial.y", 21, Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose position y", p => p.initial.y),
-    param!("initial.heading", 22, Real, Fixed, Some("rad"), Some(-1e3), Some(1e3), "Initial direction the nose points", p => p.initial.heading),
-    param!("initial.speed", 23, Real, Fixed, Some("m/s"), Some(-100.0), Some(100.0), "Initial speed along the nose direction, over ground, body straight", p => p.initial.speed),
+    param!("body.length", 1, Role::Model, Real, Fixed, Some("m"), POS, LEN_MAX, "L: body length", p => p.body.length),
+    param!("body.head_length", 2, Role::Model, Real, Fixed, Some("m"), POS, LEN_MAX, "l_h: length of the half-ellipsoid head (< L)", p => p.body.head_length),
+    param!("body.head_half_width", 3, Role::Model, Real, Fixed, Some("m"), POS, LEN_MAX, "a_h: in-plane half-width at the end of the head", p => p.body.head_half_width),
+    param!("body.head_half_height", 4, Role::Model, Real, Fixed, Some("m"), POS, LEN_MAX, "b_h: vertical half-height at the end of the head", p => p.body.head_half_height),
+    param!("body.tail_half_width", 5, Role::Model, Real, Fixed, Some("m"), POS, LEN_MAX, "a_t: in-plane half-width at the tail tip", p => p.body.tail_half_width),
+    param!("body.tail_half_height", 6, Role::Model, Real, Fixed, Some("m"), POS, LEN_MAX, "b_t: vertical half-height at the tail tip", p => p.body.tail_half_height),
+    param!("body.density", 7, Role::Model, Real, Fixed, Some("kg/m3"), Some(1.0), Some(1e5), "rho_b: body density", p => p.body.density),
+    param!("fluid.density", 8, Role::Model, Real, Fixed, Some("kg/m3"), Some(1.0), Some(1e5), "rho: fluid density", p => p.fluid.density),
+    param!("fluid.kinematic_viscosity", 9, Role::Model, Real, Fixed, Some("m2/s"), Some(1e-9), Some(1.0), "nu: kinematic viscosity", p => p.fluid.kinematic_viscosity),
+    param!("hydro.cd2", 10, Role::Model, Real, Tunable, Some("1"), Some(0.0), Some(100.0), "C_d2: transverse drag coefficient", p => p.hydro.cd2),
+    param!("hydro.cp", 11, Role::Model, Real, Tunable, Some("1"), Some(0.0), Some(100.0), "C_p: nose pressure-drag coefficient", p => p.hydro.cp),
+    param!("hydro.k_axial", 12, Role::Model, Real, Fixed, Some("1"), Some(0.0), Some(10.0), "k: axial added-mass coefficient of the head", p => p.hydro.k_axial),
+    param!("hydro.re_transition", 13, Role::Model, Real, Fixed, Some("1"), Some(1.0), Some(1e12), "Re_tr: laminar/turbulent transition Reynolds number", p => p.hydro.re_transition),
+    param!("hydro.cf_laminar", 14, Role::Model, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Laminar friction law coefficient (Blasius 0.664); 0 switches it off", p => p.hydro.cf_laminar),
+    param!("hydro.cf_turbulent", 15, Role::Model, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Turbulent friction law coefficient (0.0592); 0 switches it off", p => p.hydro.cf_turbulent),
+    param!("gait.time_constant", 16, Role::FilterTimeConstant, Real, Tunable, Some("s"), Some(1e-3), Some(100.0), "tau: time constant of the input filters", p => p.gait.time_constant),
+    param!("solver.rel_tol", 17, Role::Integrator, Real, Fixed, Some("1"), Some(1e-14), Some(0.1), "Relative tolerance of the integrator", p => p.solver.rel_tol),
+    param!("solver.abs_tol", 18, Role::Integrator, Real, Fixed, Some("1"), Some(1e-16), Some(0.1), "Absolute tolerance of the integrator", p => p.solver.abs_tol),
+    param!("solver.max_step", 19, Role::Integrator, Real, Fixed, Some("s"), Some(1e-6), Some(10.0), "Largest internal step", p => p.solver.max_step),
+    param!("initial.x", 20, Role::InitialPosition(0), Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose position x", p => p.initial.x),
+    param!("initial.y", 21, Role::InitialPosition(1), Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose position y", p => p.initial.y),
+    param!("initial.heading", 22, Role::InitialAttitude, Real, Fixed, Some("rad"), Some(-1e3), Some(1e3), "Initial direction the nose points", p => p.initial.heading),
+    param!("initial.speed", 23, Role::InitialSpeed, Real, Fixed, Some("m/s"), Some(-100.0), Some(100.0), "Initial speed along the nose direction, over ground, body straight", p => p.initial.speed),
     Variable {
         name: "gait.law",
         value_reference: 24,
@@ -358,9 +393,10 @@ static PARAMETERS: &[Variable] = &[
         access: Access::Parameter {
             get: law_code,
             set: set_law,
+            role: Role::Model,
         },
     },
-    param!("solver.cells", 25, Integer, Fixed, None, Some(8.0), Some(4000.0), "N: number of cells along the body", p => p.solver.cells),
+    param!("solver.cells", 25, Role::Model, Integer, Fixed, None, Some(8.0), Some(4000.0), "N: number of cells along the body", p => p.solver.cells),
     Variable {
         name: "hydro.tail_force",
         value_reference: 26,
@@ -375,13 +411,14 @@ static PARAMETERS: &[Variable] = &[
         access: Access::Parameter {
             get: tail_force,
             set: set_tail_force,
+            role: Role::Model,
         },
     },
-    param!("fluid.gravity", 27, Real, Fixed, Some("m/s2"), Some(0.0), Some(100.0), "g: gravity is -g e3 (e3 up)", p => p.fluid.gravity),
-    param!("body.ballast_offset", 28, Real, Fixed, Some("m"), Some(-1.0), Some(1.0), "delta: the sections' mass centres lie this far below the backbone (ballast; smaller than the half-height)", p => p.body.ballast_offset),
-    param!("initial.z", 29, Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose height z (e3 up)", p => p.initial.z),
-    param!("initial.pitch", 30, Real, Fixed, Some("rad"), Some(-std::f64::consts::FRAC_PI_2), Some(std::f64::consts::FRAC_PI_2), "Initial pitch of the nose direction, nose up positive", p => p.initial.pitch),
-    param!("initial.roll", 31, Real, Fixed, Some("rad"), Some(-1e3), Some(1e3), "Initial roll about the nose direction, right side down positive", p => p.initial.roll),
+    param!("fluid.gravity", 27, Role::Model, Real, Fixed, Some("m/s2"), Some(0.0), Some(100.0), "g: gravity is -g e3 (e3 up)", p => p.fluid.gravity),
+    param!("body.ballast_offset", 28, Role::Model, Real, Fixed, Some("m"), Some(-1.0), Some(1.0), "delta: the sections' mass centres lie this far below the backbone (ballast; smaller than the half-height)", p => p.body.ballast_offset),
+    param!("initial.z", 29, Role::InitialPosition(2), Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose height z (e3 up)", p => p.initial.z),
+    param!("initial.pitch", 30, Role::InitialAttitude, Real, Fixed, Some("rad"), Some(-std::f64::consts::FRAC_PI_2), Some(std::f64::consts::FRAC_PI_2), "Initial pitch of the nose direction, nose up positive", p => p.initial.pitch),
+    param!("initial.roll", 31, Role::InitialAttitude, Real, Fixed, Some("rad"), Some(-1e3), Some(1e3), "Initial roll about the nose direction, right side down positive", p => p.initial.roll),
     Variable {
         name: "body.profile",
         value_reference: 41,
@@ -396,12 +433,13 @@ static PARAMETERS: &[Variable] = &[
         access: Access::Text {
             get: |t: &Texts| t.body_profile.as_str(),
             set: |t: &mut Texts, v: String| t.body_profile = v,
+            role: Role::Model,
         },
     },
-    param!("hydro.cf_scale", 40, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Multiplier of the friction law C_f (both regimes), fitted by eel calibrate", p => p.hydro.cf_scale),
+    param!("hydro.cf_scale", 40, Role::Model, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Multiplier of the friction law C_f (both regimes), fitted by eel calibrate", p => p.hydro.cf_scale),
 ];
 
-/// The outputs' rows, in table order.
+/// The outputs' rows but the station groups' ([`STATION_GROUPS`]), in value-reference order.
 static OUTPUTS: &[Variable] = &[
     output!("head.x", 200, Real, Continuous, Some("m"), "Nose position x", On::State(state::POSITION), o => o.head_x),
     output!("head.y", 201, Real, Continuous, Some("m"), "Nose position y", On::State(state::POSITION + 1), o => o.head_y),
@@ -424,15 +462,6 @@ static OUTPUTS: &[Variable] = &[
     output!("cycle.mean_power", 218, Real, Discrete, Some("W"), "Mean fluid power over the last completed cycle (0 before)", On::Events, o => o.cycle_mean_power),
     output!("cycle.efficiency", 219, Real, Discrete, Some("1"), "eta_f over the last completed cycle (0 before)", On::Events, o => o.cycle_efficiency),
     output!("cycle.strouhal", 220, Real, Discrete, Some("1"), "Strouhal number over the last completed cycle (0 before)", On::Events, o => o.cycle_strouhal),
-    output!("torque.bending[1]", 221, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.1 L", On::Loads, o => o.bending[0]),
-    output!("torque.bending[2]", 222, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.2 L", On::Loads, o => o.bending[1]),
-    output!("torque.bending[3]", 223, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.3 L", On::Loads, o => o.bending[2]),
-    output!("torque.bending[4]", 224, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.4 L", On::Loads, o => o.bending[3]),
-    output!("torque.bending[5]", 225, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.5 L", On::Loads, o => o.bending[4]),
-    output!("torque.bending[6]", 226, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.6 L", On::Loads, o => o.bending[5]),
-    output!("torque.bending[7]", 227, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.7 L", On::Loads, o => o.bending[6]),
-    output!("torque.bending[8]", 228, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.8 L", On::Loads, o => o.bending[7]),
-    output!("torque.bending[9]", 229, Real, Continuous, Some("N.m"), "Bending moment C at X = 0.9 L", On::Loads, o => o.bending[8]),
     output!("head.z", 230, Real, Continuous, Some("m"), "Nose height z (e3 up)", On::State(state::POSITION + 2), o => o.head_z),
     output!("head.vz", 231, Real, Continuous, Some("m/s"), "Nose velocity z over ground, world frame", On::State(state::VELOCITY + 2), o => o.head_vz),
     output!("head.pitch", 232, Real, Continuous, Some("rad"), "Pitch of the nose direction, asin(n.e3), nose up positive", On::Attitude, o => o.pitch),
@@ -444,25 +473,115 @@ static OUTPUTS: &[Variable] = &[
     output!("energy.kinetic", 238, Real, Continuous, Some("J"), "KE: kinetic energy of the body, over ground", On::KineticEnergy, o => o.kinetic_energy),
     output!("head.speed_through_water", 239, Real, Continuous, Some("m/s"), "|V0 - U_c|: the nose's speed through the water", On::SpeedThroughWater, o => o.speed_through_water),
     output!("cycle.mean_ground_speed", 240, Real, Discrete, Some("m/s"), "Mean speed over ground over the last completed cycle (0 before)", On::Events, o => o.cycle_mean_ground_speed),
-    output!("torque.pitch_bending[1]", 241, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.1 L", On::Loads, o => o.pitch_bending[0]),
-    output!("torque.pitch_bending[2]", 242, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.2 L", On::Loads, o => o.pitch_bending[1]),
-    output!("torque.pitch_bending[3]", 243, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.3 L", On::Loads, o => o.pitch_bending[2]),
-    output!("torque.pitch_bending[4]", 244, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.4 L", On::Loads, o => o.pitch_bending[3]),
-    output!("torque.pitch_bending[5]", 245, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.5 L", On::Loads, o => o.pitch_bending[4]),
-    output!("torque.pitch_bending[6]", 246, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.6 L", On::Loads, o => o.pitch_bending[5]),
-    output!("torque.pitch_bending[7]", 247, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.7 L", On::Loads, o => o.pitch_bending[6]),
-    output!("torque.pitch_bending[8]", 248, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.8 L", On::Loads, o => o.pitch_bending[7]),
-    output!("torque.pitch_bending[9]", 249, Real, Continuous, Some("N.m"), "Bending moment in the vertical plane C.t2 at X = 0.9 L", On::Loads, o => o.pitch_bending[8]),
-    output!("torque.torsion[1]", 250, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.1 L", On::Loads, o => o.torsion[0]),
-    output!("torque.torsion[2]", 251, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.2 L", On::Loads, o => o.torsion[1]),
-    output!("torque.torsion[3]", 252, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.3 L", On::Loads, o => o.torsion[2]),
-    output!("torque.torsion[4]", 253, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.4 L", On::Loads, o => o.torsion[3]),
-    output!("torque.torsion[5]", 254, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.5 L", On::Loads, o => o.torsion[4]),
-    output!("torque.torsion[6]", 255, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.6 L", On::Loads, o => o.torsion[5]),
-    output!("torque.torsion[7]", 256, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.7 L", On::Loads, o => o.torsion[6]),
-    output!("torque.torsion[8]", 257, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.8 L", On::Loads, o => o.torsion[7]),
-    output!("torque.torsion[9]", 258, Real, Continuous, Some("N.m"), "Torsional moment C.t1 at X = 0.9 L", On::Loads, o => o.torsion[8]),
 ];
+
+/// Readers of an array of internal moments, one per bending station: the
+/// array's type makes the list follow `BENDING_STATIONS`.
+macro_rules! per_station {
+    ($field:ident) => {{
+        fn at<const K: usize>(o: &Outputs) -> f64 {
+            o.$field[K]
+        }
+        [
+            at::<0>, at::<1>, at::<2>, at::<3>, at::<4>, at::<5>, at::<6>, at::<7>, at::<8>,
+        ]
+    }};
+}
+
+/// A group of outputs, one per bending station (`name[1]`, `name[2]`, ...,
+/// value references `first`, `first + 1`, ...): the internal moments along the body.
+pub struct StationGroup {
+    pub name: &'static str,
+    pub first: u32,
+    /// `{}` stands for the station, `X = 0.1 L` (or all the stations, in the
+    /// group's description).
+    pub description: &'static str,
+    /// The group as a whole, with `{}` as in `description`.
+    pub group_description: &'static str,
+    pub get: [fn(&Outputs) -> f64; BENDING_STATIONS],
+}
+
+/// The internal moments at the bending stations.
+pub static STATION_GROUPS: [StationGroup; 3] = [
+    StationGroup {
+        name: "torque.bending",
+        first: 221,
+        description: "Bending moment C at {}",
+        group_description: "Bending moments C at {}",
+        get: per_station!(bending),
+    },
+    StationGroup {
+        name: "torque.pitch_bending",
+        first: 241,
+        description: "Bending moment in the vertical plane C.t2 at {}",
+        group_description: "Bending moments in the vertical plane C.t2 at {}",
+        get: per_station!(pitch_bending),
+    },
+    StationGroup {
+        name: "torque.torsion",
+        first: 250,
+        description: "Torsional moment C.t1 at {}",
+        group_description: "Torsional moments C.t1 at {}",
+        get: per_station!(torsion),
+    },
+];
+
+/// Station k (from 0) as a fraction of the body length: the stations split
+/// the body into `BENDING_STATIONS + 1` equal parts.
+fn station_fraction(k: usize) -> f64 {
+    (k + 1) as f64 / (BENDING_STATIONS + 1) as f64
+}
+
+impl StationGroup {
+    /// The value references of its rows, station by station.
+    pub fn value_references(&self) -> impl Iterator<Item = u32> + '_ {
+        (0..BENDING_STATIONS).map(|k| self.first + k as u32)
+    }
+
+    /// Its description as a whole: every station, `X = 0.1 L, 0.2 L, ..., 0.9 L`.
+    pub fn whole_description(&self) -> String {
+        let x = |k: usize| format!("{} L", station_fraction(k));
+        let all = format!("X = {}, {}, ..., {}", x(0), x(1), x(BENDING_STATIONS - 1));
+        self.group_description.replace("{}", &all)
+    }
+
+    /// Its rows, station by station.
+    fn rows(&self) -> impl Iterator<Item = Variable> + '_ {
+        self.value_references()
+            .zip(self.get)
+            .enumerate()
+            .map(|(k, (value_reference, get))| Variable {
+                name: kept(format!("{}[{}]", self.name, k + 1)),
+                value_reference,
+                var_type: VarType::Real,
+                causality: Causality::Output,
+                variability: Variability::Continuous,
+                start: None,
+                unit: Some("N.m"),
+                min: None,
+                max: None,
+                description: kept(
+                    self.description
+                        .replace("{}", &format!("X = {} L", station_fraction(k))),
+                ),
+                access: Access::Output {
+                    get,
+                    depends: On::Loads,
+                },
+            })
+    }
+}
+
+/// The outputs: the rows above and the station groups', in value-reference order.
+fn outputs() -> Vec<Variable> {
+    let mut rows: Vec<Variable> = OUTPUTS
+        .iter()
+        .copied()
+        .chain(STATION_GROUPS.iter().flat_map(StationGroup::rows))
+        .collect();
+    rows.sort_by_key(|v| v.value_reference);
+    rows
+}
 
 /// The row of gait input `k` (filter order): value reference FIRST_INPUT + k.
 fn input_row(k: usize, input: &GaitInput) -> Variable {
@@ -533,7 +652,7 @@ fn table() -> Vec<Variable> {
         .iter()
         .copied()
         .chain(inputs)
-        .chain(OUTPUTS.iter().copied())
+        .chain(outputs())
         .chain(state_rows)
         .chain(derivative_rows)
         .collect()
@@ -635,7 +754,7 @@ mod tests {
                     v.name
                 );
             }
-            if let Access::Parameter { get, set } = v.access {
+            if let Access::Parameter { get, set, .. } = v.access {
                 let mut p = Params::default();
                 let x = get(&p);
                 set(&mut p, x);
@@ -737,6 +856,59 @@ mod tests {
             find(VarType::Real, rate).unwrap().name,
             "state.filter_rate.curvature[1]"
         );
+    }
+
+    /// Every role the initial dependencies are derived from is declared by
+    /// the parameters it stands for: one per component of the initial
+    /// position, the initial speed and the filters' time constant, three for
+    /// the attitude (heading, pitch, roll); and every parameter has a role.
+    #[test]
+    fn each_role_is_declared_by_its_parameters() {
+        let count = |role: Role| {
+            variables()
+                .iter()
+                .filter(|v| v.role() == Some(role))
+                .count()
+        };
+        for k in 0..3 {
+            assert_eq!(count(Role::InitialPosition(k)), 1, "component {k}");
+        }
+        assert_eq!(count(Role::InitialAttitude), 3);
+        assert_eq!(count(Role::InitialSpeed), 1);
+        assert_eq!(count(Role::FilterTimeConstant), 1);
+        assert_eq!(count(Role::Integrator), 3);
+        for v in variables() {
+            assert_eq!(
+                v.role().is_some(),
+                v.causality == Causality::Parameter,
+                "{}",
+                v.name
+            );
+        }
+    }
+
+    /// Each station group's row k reads station k of its array of moments,
+    /// at the value reference `first + k`, named `name[k + 1]`.
+    #[test]
+    fn each_station_row_reads_its_station() {
+        let mut o = Outputs::default();
+        for k in 0..BENDING_STATIONS {
+            o.bending[k] = 1.0 + k as f64;
+            o.pitch_bending[k] = 100.0 + k as f64;
+            o.torsion[k] = 200.0 + k as f64;
+        }
+        for (group, base) in STATION_GROUPS.iter().zip([1.0, 100.0, 200.0]) {
+            for k in 0..BENDING_STATIONS {
+                let row = find(VarType::Real, group.first + k as u32).expect("a station row");
+                assert_eq!(row.name, format!("{}[{}]", group.name, k + 1));
+                let Access::Output { get, depends } = row.access else {
+                    panic!("{} is not an output", row.name);
+                };
+                assert_eq!((get(&o), depends), (base + k as f64, On::Loads));
+            }
+        }
+        let row = find(VarType::Real, 223).unwrap();
+        assert_eq!(row.description, "Bending moment C at X = 0.3 L");
     }
 
     /// The outputs that change only at events are the discrete ones.
