@@ -194,26 +194,48 @@ impl Recorder for LoadedFmu {
     }
 }
 
+impl Recording<'_> {
+    /// The recording's schedule after initialisation, the same through every FMI
+    /// version: a row at the start, then for each communication step from t the inputs
+    /// of t (the start's were set before initialisation) and the step to the next
+    /// point, with a row after every `every`-th step and after the last.
+    pub(crate) fn after_initialisation(
+        &self,
+        mut set_inputs: impl FnMut(&[(u32, f64)]) -> Result<(), String>,
+        mut step: impl FnMut(f64, f64) -> Result<(), String>,
+        mut sample: impl FnMut(f64) -> Result<Vec<f64>, String>,
+    ) -> Result<Vec<Vec<f64>>, String> {
+        let mut rows = vec![sample(self.start)?];
+        let n = ((self.stop - self.start) / self.step).round() as u64;
+        for k in 0..n {
+            let t = self.start + k as f64 * self.step;
+            let next = (self.start + (k + 1) as f64 * self.step).min(self.stop);
+            if k > 0 {
+                set_inputs(&(self.inputs)(t))?;
+            }
+            step(t, next - t)?;
+            if (k + 1) % self.every == 0 || k + 1 == n {
+                rows.push(sample(next)?);
+            }
+        }
+        Ok(rows)
+    }
+}
+
 fn drive_recording(api: &Library, c: Component, plan: &Recording) -> Result<Vec<Vec<f64>>, String> {
     set_reals(api, c, &(plan.inputs)(plan.start))?;
     initialise(api, c, plan.start, plan.stop)?;
-    let mut rows = vec![sample(api, c, plan.start, plan.outputs)?];
-    let n = ((plan.stop - plan.start) / plan.step).round() as u64;
-    for k in 0..n {
-        let t = plan.start + k as f64 * plan.step;
-        let next = (plan.start + (k + 1) as f64 * plan.step).min(plan.stop);
-        if k > 0 {
-            set_reals(api, c, &(plan.inputs)(t))?;
-        }
-        // SAFETY: `c` is a live instance from fmi2Instantiate.
-        check(
-            unsafe { (api.fmi2DoStep)(c, t, next - t, FMI2_TRUE) },
-            &format!("fmi2DoStep at t = {t}"),
-        )?;
-        if (k + 1) % plan.every == 0 || k + 1 == n {
-            rows.push(sample(api, c, next, plan.outputs)?);
-        }
-    }
+    let rows = plan.after_initialisation(
+        |inputs| set_reals(api, c, inputs),
+        |t, h| {
+            // SAFETY: `c` is a live instance from fmi2Instantiate.
+            check(
+                unsafe { (api.fmi2DoStep)(c, t, h, FMI2_TRUE) },
+                &format!("fmi2DoStep at t = {t}"),
+            )
+        },
+        |t| sample(api, c, t, plan.outputs),
+    )?;
     // SAFETY: `c` is a live instance from fmi2Instantiate.
     check(unsafe { (api.fmi2Terminate)(c) }, "fmi2Terminate")?;
     Ok(rows)

@@ -106,8 +106,8 @@ impl Recorder for LoadedFmu3 {
     }
 }
 
-/// The FMI 3 twin of the FMI 2 runner's recording loop: the same communication
-/// points, inputs and samples.
+/// A recording through FMI 3.0: the FMI 2 runner's schedule
+/// ([`Recording::after_initialisation`]) over FMI 3's calls.
 fn drive_recording(
     api: &Library,
     c: fmi3Instance,
@@ -126,35 +126,29 @@ fn drive_recording(
             "fmi3ExitInitializationMode",
         )?;
     }
-    let mut rows = vec![sample(api, c, plan.start, plan.outputs)?];
-    let n = ((plan.stop - plan.start) / plan.step).round() as u64;
-    for k in 0..n {
-        let t = plan.start + k as f64 * plan.step;
-        let next = (plan.start + (k + 1) as f64 * plan.step).min(plan.stop);
-        if k > 0 {
-            set_reals(api, c, &(plan.inputs)(t))?;
-        }
-        let (mut event, mut terminate, mut early, mut last) = (0, 0, 0, 0.0);
-        // SAFETY: as above.
-        check(
-            unsafe {
-                (api.fmi3DoStep)(
-                    c,
-                    t,
-                    next - t,
-                    1,
-                    &mut event,
-                    &mut terminate,
-                    &mut early,
-                    &mut last,
-                )
-            },
-            &format!("fmi3DoStep at t = {t}"),
-        )?;
-        if (k + 1) % plan.every == 0 || k + 1 == n {
-            rows.push(sample(api, c, next, plan.outputs)?);
-        }
-    }
+    let rows = plan.after_initialisation(
+        |inputs| set_reals(api, c, inputs),
+        |t, h| {
+            let (mut event, mut terminate, mut early, mut last) = (0, 0, 0, 0.0);
+            // SAFETY: as above.
+            check(
+                unsafe {
+                    (api.fmi3DoStep)(
+                        c,
+                        t,
+                        h,
+                        1,
+                        &mut event,
+                        &mut terminate,
+                        &mut early,
+                        &mut last,
+                    )
+                },
+                &format!("fmi3DoStep at t = {t}"),
+            )
+        },
+        |t| sample(api, c, t, plan.outputs),
+    )?;
     // SAFETY: as above.
     check(unsafe { (api.fmi3Terminate)(c) }, "fmi3Terminate")?;
     Ok(rows)
