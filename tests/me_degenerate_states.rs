@@ -14,28 +14,7 @@ use std::ffi::c_int;
 
 /// Initialised, after the first event iteration, in continuous-time mode.
 fn continuous_time() -> Instance {
-    let log = Box::new(Log::default());
-    let callbacks = callbacks_for(&log);
-    let c = instantiate_raw(
-        Some("me"),
-        MODEL_EXCHANGE,
-        Some(guid()),
-        Some(&callbacks),
-        false,
-    );
-    assert!(!c.is_null(), "{}", log.dump());
-    let inst = Instance { c, log };
-    assert_eq!(inst.setup(0.0, None), OK);
-    assert_eq!(inst.enter_init(), OK);
-    assert_eq!(inst.exit_init(), OK);
-    let mut info = fmi2EventInfo::default();
-    // SAFETY (here and below): a live instance; every array has the length passed.
-    assert_eq!(
-        unsafe { (api().fmi2NewDiscreteStates)(inst.c, &mut info) },
-        OK
-    );
-    assert_eq!(unsafe { (api().fmi2EnterContinuousTimeMode)(inst.c) }, OK);
-    inst
+    Instance::continuous_time_with(&[])
 }
 
 fn references(var_type: VarType, causality: Option<Causality>) -> Vec<Vr> {
@@ -80,19 +59,7 @@ impl Instance {
         let mut knowns = degenerate::state_references();
         knowns.extend(references(VarType::Real, Some(Causality::Input)));
         let seed = vec![1.0; knowns.len()];
-        let mut out = vec![0.0; unknowns.len()];
-        let s = unsafe {
-            (api().fmi2GetDirectionalDerivative)(
-                self.c,
-                unknowns.as_ptr(),
-                unknowns.len(),
-                knowns.as_ptr(),
-                knowns.len(),
-                seed.as_ptr(),
-                out.as_mut_ptr(),
-            )
-        };
-        (s, out)
+        self.directional_derivative(&unknowns, &knowns, &seed)
     }
 
     /// fmi2GetFMUstate, then its serialisation (as bytes).

@@ -6,53 +6,18 @@ mod recorded;
 
 use common::*;
 use eelswimmer::fmu::exchange::STATES;
-use eelswimmer::fmu::variables::{VarType, Variable};
-use fmi_importer::fmi2::fmi2EventInfo;
+use eelswimmer::fmu::variables::Variable;
 use recorded::Binding;
 
 struct Fmi2(Instance);
 
-fn instantiate(kind: std::ffi::c_int, start: &[(&Variable, f64)]) -> Instance {
-    let log = Box::new(Log::default());
-    let callbacks = callbacks_for(&log);
-    let c = instantiate_raw(
-        Some("recorded"),
-        kind,
-        Some(guid()),
-        Some(&callbacks),
-        false,
-    );
-    assert!(!c.is_null(), "fmi2Instantiate: {}", log.dump());
-    let inst = Instance { c, log };
-    assert_eq!(inst.setup(0.0, None), OK);
-    for &(v, value) in start {
-        let status = match v.var_type {
-            VarType::Integer => inst.set_integer(&[v.value_reference], &[value as i32]),
-            _ => inst.set_real(&[v.value_reference], &[value]),
-        };
-        assert_eq!(status, OK, "{} = {value}: {}", v.name, inst.log.dump());
-    }
-    assert_eq!(inst.enter_init(), OK, "{}", inst.log.dump());
-    assert_eq!(inst.exit_init(), OK, "{}", inst.log.dump());
-    inst
-}
-
 impl Binding for Fmi2 {
     fn co_simulation(start: &[(&Variable, f64)]) -> Self {
-        Fmi2(instantiate(CO_SIMULATION, start))
+        Fmi2(Instance::initialised_with(CO_SIMULATION, start))
     }
 
     fn model_exchange(start: &[(&Variable, f64)]) -> Self {
-        let inst = instantiate(MODEL_EXCHANGE, start);
-        let mut info = fmi2EventInfo::default();
-        // SAFETY: a live instance; `info` is writable.
-        assert_eq!(
-            unsafe { (api().fmi2NewDiscreteStates)(inst.c, &mut info) },
-            OK
-        );
-        // SAFETY: a live instance.
-        assert_eq!(unsafe { (api().fmi2EnterContinuousTimeMode)(inst.c) }, OK);
-        Fmi2(inst)
+        Fmi2(Instance::continuous_time_with(start))
     }
 
     fn set_real(&self, vr: u32, value: f64) {
@@ -113,19 +78,7 @@ impl Binding for Fmi2 {
     }
 
     fn directional(&self, unknowns: &[u32], knowns: &[u32], seed: &[f64]) -> Vec<f64> {
-        let mut out = vec![0.0; unknowns.len()];
-        // SAFETY: a live instance; arrays of the lengths passed.
-        let s = unsafe {
-            (api().fmi2GetDirectionalDerivative)(
-                self.0.c,
-                unknowns.as_ptr(),
-                unknowns.len(),
-                knowns.as_ptr(),
-                knowns.len(),
-                seed.as_ptr(),
-                out.as_mut_ptr(),
-            )
-        };
+        let (s, out) = self.0.directional_derivative(unknowns, knowns, seed);
         assert_eq!(s, OK, "{}", self.0.log.dump());
         out
     }

@@ -483,3 +483,72 @@ pub fn real_outputs() -> Vec<Vr> {
 pub fn bits(values: &[f64]) -> Vec<u64> {
     values.iter().map(|v| v.to_bits()).collect()
 }
+
+impl Instance {
+    /// Instantiated for `fmu_type`, `start` set (Integer variables through
+    /// fmi2SetInteger, the others through fmi2SetReal), initialised from t = 0.
+    pub fn initialised_with(
+        fmu_type: c_int,
+        start: &[(&eelswimmer::fmu::variables::Variable, f64)],
+    ) -> Instance {
+        use eelswimmer::fmu::variables::VarType;
+        let log = Box::new(Log::default());
+        let callbacks = callbacks_for(&log);
+        let c = instantiate_raw(Some("eel"), fmu_type, Some(guid()), Some(&callbacks), false);
+        assert!(!c.is_null(), "fmi2Instantiate: {}", log.dump());
+        let inst = Instance { c, log };
+        assert_eq!(inst.setup(0.0, None), OK);
+        for &(v, value) in start {
+            let status = match v.var_type {
+                VarType::Integer => inst.set_integer(&[v.value_reference], &[value as c_int]),
+                _ => inst.set_real(&[v.value_reference], &[value]),
+            };
+            assert_eq!(status, OK, "{} = {value}: {}", v.name, inst.log.dump());
+        }
+        assert_eq!(inst.enter_init(), OK, "{}", inst.log.dump());
+        assert_eq!(inst.exit_init(), OK, "{}", inst.log.dump());
+        inst
+    }
+
+    /// A Model Exchange instance with `start` set, initialised, after the first event
+    /// iteration, in Continuous-Time Mode (as fmpy leaves it).
+    pub fn continuous_time_with(
+        start: &[(&eelswimmer::fmu::variables::Variable, f64)],
+    ) -> Instance {
+        let inst = Instance::initialised_with(MODEL_EXCHANGE, start);
+        let mut info = fmi2::fmi2EventInfo::default();
+        // SAFETY: a live instance; `info` is writable.
+        assert_eq!(
+            unsafe { (api().fmi2NewDiscreteStates)(inst.c, &mut info) },
+            OK
+        );
+        assert_eq!(info.newDiscreteStatesNeeded, 0);
+        // SAFETY: a live instance.
+        assert_eq!(unsafe { (api().fmi2EnterContinuousTimeMode)(inst.c) }, OK);
+        inst
+    }
+
+    /// fmi2GetDirectionalDerivative of `unknowns` along `seed` over `knowns`.
+    pub fn directional_derivative(
+        &self,
+        unknowns: &[Vr],
+        knowns: &[Vr],
+        seed: &[f64],
+    ) -> (Status, Vec<f64>) {
+        assert_eq!(knowns.len(), seed.len());
+        let mut out = vec![0.0; unknowns.len()];
+        // SAFETY: a live instance; arrays of the lengths passed.
+        let s = unsafe {
+            (api().fmi2GetDirectionalDerivative)(
+                self.c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                knowns.as_ptr(),
+                knowns.len(),
+                seed.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        };
+        (s, out)
+    }
+}
