@@ -92,20 +92,7 @@ impl Exchange for Instance {
         (s, enter != 0)
     }
     fn directional(&self, unknowns: &[Vr], knowns: &[Vr], seed: &[f64]) -> (Status, Vec<f64>) {
-        let mut out = vec![0.0; unknowns.len()];
-        // SAFETY: live instance; arrays of the given lengths.
-        let s = unsafe {
-            (api().fmi2GetDirectionalDerivative)(
-                self.c,
-                unknowns.as_ptr(),
-                unknowns.len(),
-                knowns.as_ptr(),
-                knowns.len(),
-                seed.as_ptr(),
-                out.as_mut_ptr(),
-            )
-        };
-        (s, out)
+        self.directional_derivative(unknowns, knowns, seed)
     }
 }
 
