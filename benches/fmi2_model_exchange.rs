@@ -7,8 +7,9 @@
 //!   derivative, seeded on one state (the head's forward velocity), on one input
 //!   (gait.turn_curvature), and on every state at once (a Jacobian-vector product);
 //! - `jacobian`: the 67 x 67 Jacobian of the derivatives, one call per state;
-//! - `long_step`, `steps_10ms`: Co-Simulation, one fmi2DoStep over 10 s, and 10 s in
-//!   10 ms steps.
+//! - `long_step`, `steps_10ms`, `steps_10ms_past`: Co-Simulation, one fmi2DoStep over
+//!   10 s, 10 s in 10 ms steps, and the same with
+//!   `solver.step_past_communication_points`.
 //!
 //! The ratio of a `dd_*` time to `rhs` is the directional derivative's cost in right-
 //! hand sides; `examples/dd_count.rs` counts the same ratio in instructions.
@@ -46,8 +47,9 @@ const GAITS: [(&str, &[(&str, f64)]); 2] = [
     ),
 ];
 
-/// An initialised instance of `kind` with `inputs` set; freed by [`free`].
-fn initialised(kind: std::ffi::c_int, inputs: &[(&str, f64)]) -> fmi2Component {
+/// An initialised instance of `kind` with `inputs` set, and with
+/// `solver.step_past_communication_points` if `step_past`; freed by [`free`].
+fn initialised(kind: std::ffi::c_int, inputs: &[(&str, f64)], step_past: bool) -> fmi2Component {
     let guid = CString::new(guid()).unwrap();
     // SAFETY: valid strings; NULL callbacks are accepted (a silent instance); every
     // later call gets this live instance and arrays of the lengths passed.
@@ -66,6 +68,8 @@ fn initialised(kind: std::ffi::c_int, inputs: &[(&str, f64)]) -> fmi2Component {
         for &(name, value) in inputs {
             assert_eq!(fmi::fmi2SetReal(c, &vr(name), 1, &value), OK);
         }
+        let past = vr("solver.step_past_communication_points");
+        assert_eq!(fmi::fmi2SetBoolean(c, &past, 1, &i32::from(step_past)), OK);
         assert_eq!(fmi::fmi2EnterInitializationMode(c), OK);
         assert_eq!(fmi::fmi2ExitInitializationMode(c), OK);
         c
@@ -79,7 +83,7 @@ fn free(c: fmi2Component) {
 
 /// The state that a Co-Simulation run of the gait reaches at t = 5 s.
 fn mid_swim_state(inputs: &[(&str, f64)]) -> Vec<f64> {
-    let cs = initialised(FMI2_CO_SIMULATION, inputs);
+    let cs = initialised(FMI2_CO_SIMULATION, inputs, false);
     let states: Vec<u32> = (0..STATES as u32).map(|i| FIRST_STATE + i).collect();
     let mut x = vec![0.0; STATES];
     // SAFETY: a live instance; arrays of the lengths passed.
@@ -96,7 +100,7 @@ fn mid_swim_state(inputs: &[(&str, f64)]) -> Vec<f64> {
 
 /// A Model Exchange instance in Continuous-Time Mode at `x` (time 5 s).
 fn model_exchange_at(inputs: &[(&str, f64)], x: &[f64]) -> fmi2Component {
-    let me = initialised(FMI2_MODEL_EXCHANGE, inputs);
+    let me = initialised(FMI2_MODEL_EXCHANGE, inputs, false);
     let mut info = fmi2EventInfo::default();
     // SAFETY: a live instance; `info` is writable, `x` holds STATES values.
     unsafe {
@@ -192,10 +196,14 @@ fn co_simulation(c: &mut Criterion) {
         group
             .sample_size(10)
             .measurement_time(Duration::from_secs(10));
-        for (name, step) in [("long_step_10s", 10.0), ("steps_10ms_10s", 0.01)] {
+        for (name, step, past) in [
+            ("long_step_10s", 10.0, false),
+            ("steps_10ms_10s", 0.01, false),
+            ("steps_10ms_past_10s", 0.01, true),
+        ] {
             group.bench_function(name, |b| {
                 b.iter(|| {
-                    let cs = initialised(FMI2_CO_SIMULATION, inputs);
+                    let cs = initialised(FMI2_CO_SIMULATION, inputs, past);
                     let steps = (10.0 / step) as usize;
                     for i in 0..steps {
                         // SAFETY: a live instance, driven by this thread only.

@@ -1,6 +1,7 @@
 //! Simulated seconds per wall second of the paper's initial gait at default
 //! settings (N = 100, rel_tol 1e-6, max step 0.05 s), and of the 3-D helix gait
-//! (yaw and pitch waves of 0.08 m, a quarter period apart), best of 5 runs of 100 s:
+//! (yaw and pitch waves of 0.08 m, a quarter period apart), best of 5 runs of 100 s;
+//! "10 ms, past" with `solver.step_past_communication_points`:
 //! `cargo run --release --example speed [cells]`.
 use eelswimmer::{GaitInputs, Params, Swimmer};
 use std::time::Instant;
@@ -16,6 +17,8 @@ fn main() {
         pitch_phase: std::f64::consts::FRAC_PI_2,
         ..GaitInputs::default()
     };
+    let mut past = params.clone();
+    past.solver.step_past_communication_points = true;
     for (gait_label, gait) in [("planar", GaitInputs::default()), ("helix", helix)] {
         for (label, interval) in [
             ("one call", 100.0),
@@ -24,6 +27,7 @@ fn main() {
         ] {
             run(&params, gait, gait_label, label, interval);
         }
+        run(&past, gait, gait_label, "10 ms, past", 0.01);
     }
 }
 

@@ -124,6 +124,76 @@ fn fmu_outputs_equal_the_model_library_bit_for_bit() {
     );
 }
 
+/// An instance with `solver.step_past_communication_points` on and the helix gait.
+fn stepping_past() -> Instance {
+    let inst = Instance::new();
+    inst.setup(0.0, None);
+    assert_eq!(
+        inst.set_boolean(&[vr("solver.step_past_communication_points")], &[1]),
+        OK
+    );
+    let helix = [vr("gait.pitch_amplitude"), vr("gait.pitch_phase")];
+    assert_eq!(
+        inst.set_real(&helix, &[0.08, std::f64::consts::FRAC_PI_2]),
+        OK
+    );
+    inst.enter_init();
+    inst.exit_init();
+    inst
+}
+
+#[test]
+fn stepping_past_the_points_makes_the_outputs_independent_of_the_communication_step() {
+    let (long, short) = (stepping_past(), stepping_past());
+    assert_eq!(long.do_step(0.0, 2.0), OK);
+    let mut t = 0.0;
+    for _ in 0..199 {
+        assert_eq!(short.do_step(t, 0.01), OK);
+        t = short.real_status(LAST_SUCCESSFUL_TIME).1;
+    }
+    // The last step ends on 2.0 exactly, where the long one ends.
+    assert_eq!(short.do_step(t, 2.0 - t), OK);
+    assert_eq!(short.real_status(LAST_SUCCESSFUL_TIME).1, 2.0);
+    let (a, b) = (fmu_outputs(&long), fmu_outputs(&short));
+    assert_eq!(bits(&a), bits(&b));
+    // Off (the default), each point ends a step: the numbers differ.
+    let cut = Instance::initialized(None);
+    let helix = [vr("gait.pitch_amplitude"), vr("gait.pitch_phase")];
+    assert_eq!(
+        cut.set_real(&helix, &[0.08, std::f64::consts::FRAC_PI_2]),
+        OK
+    );
+    assert_eq!(cut.do_step(0.0, 2.0), OK);
+    assert_ne!(bits(&fmu_outputs(&cut)), bits(&a));
+}
+
+#[test]
+fn an_fmu_state_taken_inside_a_step_past_the_point_resumes_bit_identically() {
+    let inst = stepping_past();
+    for k in 0..100 {
+        assert_eq!(inst.do_step(k as f64 * 0.01, 0.01), OK);
+    }
+    let (status, state) = inst.get_state();
+    assert_eq!(status, OK);
+    let (status, bytes) = inst.serialize(state);
+    assert_eq!(status, OK);
+    let mut expected = Vec::new();
+    for k in 100..150 {
+        assert_eq!(inst.do_step(k as f64 * 0.01, 0.01), OK);
+        expected.push(bits(&fmu_outputs(&inst)));
+    }
+    let other = stepping_past();
+    let (status, restored) = other.deserialize(&bytes);
+    assert_eq!(status, OK);
+    assert_eq!(other.set_state(restored), OK);
+    for (k, want) in (100..150).zip(&expected) {
+        assert_eq!(other.do_step(k as f64 * 0.01, 0.01), OK);
+        assert_eq!(&bits(&fmu_outputs(&other)), want, "step {k}");
+    }
+    inst.free_state(state);
+    other.free_state(restored);
+}
+
 #[test]
 fn a_start_time_shifts_the_communication_points() {
     let inst = Instance::new();

@@ -71,7 +71,8 @@ pub enum Role {
     /// The right-hand side, and alone among the parameters the filters'
     /// rates: the filters' time constant.
     FilterTimeConstant,
-    /// The integrator alone (tolerances, largest step): no value at an instant.
+    /// The integrator alone (tolerances, largest step, communication points): no
+    /// value at an instant.
     Integrator,
     /// The initial state alone: component k (from 0) of the nose's position.
     InitialPosition(usize),
@@ -346,6 +347,18 @@ fn set_law(p: &mut Params, v: f64) {
     p.gait.law = GaitLaw::from_code(v as i32).unwrap_or(p.gait.law);
 }
 
+fn step_past(p: &Params) -> f64 {
+    if p.solver.step_past_communication_points {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+fn set_step_past(p: &mut Params, v: f64) {
+    p.solver.step_past_communication_points = v != 0.0;
+}
+
 fn tail_force(p: &Params) -> f64 {
     if p.hydro.tail_force { 1.0 } else { 0.0 }
 }
@@ -434,6 +447,23 @@ static PARAMETERS: &[Variable] = &[
             get: |t: &Texts| t.body_profile.as_str(),
             set: |t: &mut Texts, v: String| t.body_profile = v,
             role: Role::Model,
+        },
+    },
+    Variable {
+        name: "solver.step_past_communication_points",
+        value_reference: 32,
+        var_type: VarType::Boolean,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        start: None,
+        unit: None,
+        min: None,
+        max: None,
+        description: "Between changes of inputs, the integrator's steps go past the communication points, whose states are interpolated: 10 ms steps cost about one long step, and the results do not depend on the communication step; false: every step ends on a communication point",
+        access: Access::Parameter {
+            get: step_past,
+            set: set_step_past,
+            role: Role::Integrator,
         },
     },
     param!("hydro.cf_scale", 40, Role::Model, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Multiplier of the friction law C_f (both regimes), fitted by eel calibrate", p => p.hydro.cf_scale),
@@ -876,7 +906,7 @@ mod tests {
         assert_eq!(count(Role::InitialAttitude), 3);
         assert_eq!(count(Role::InitialSpeed), 1);
         assert_eq!(count(Role::FilterTimeConstant), 1);
-        assert_eq!(count(Role::Integrator), 3);
+        assert_eq!(count(Role::Integrator), 4);
         for v in variables() {
             assert_eq!(
                 v.role().is_some(),

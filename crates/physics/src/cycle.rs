@@ -150,18 +150,18 @@ impl CycleTracker {
         self.ahead = ahead;
     }
 
-    /// Calls `f` for every sampling level the phase crosses in this step, in time
-    /// order, except those already recorded ahead (`ahead`, updated).
+    /// Calls `f` for every sampling level the phase crosses in this step between
+    /// the phases `from` and `to` (the step's own, or a part of it), in time order,
+    /// except those already recorded ahead (`ahead`, updated).
     pub fn for_each_crossing(
         step: &DenseStep<{ state::LEN }>,
-        phase0: f64,
+        (from, to): (f64, f64),
         ahead: &mut Option<i64>,
         mut f: impl FnMut(Crossing),
     ) {
-        let phase1 = step.y1[state::PHASE];
-        let levels = levels_between(phase0, phase1, ahead);
+        let levels = levels_between(from, to, ahead);
         for l in levels {
-            let time = locate(step, phase0, l as f64 * LEVEL);
+            let time = locate(step, l as f64 * LEVEL);
             f(Crossing {
                 time,
                 state: step.state_at(time),
@@ -343,9 +343,12 @@ impl Iterator for LevelRange {
 }
 
 /// The time in the step where phi reaches `level`, by the Illinois variant of regula falsi.
-fn locate(step: &DenseStep<{ state::LEN }>, phase0: f64, level: f64) -> f64 {
+fn locate(step: &DenseStep<{ state::LEN }>, level: f64) -> f64 {
     let (mut a, mut b) = (step.t0, step.t1);
-    let (mut fa, mut fb) = (phase0 - level, step.y1[state::PHASE] - level);
+    let (mut fa, mut fb) = (
+        step.start_component(state::PHASE) - level,
+        step.y1[state::PHASE] - level,
+    );
     if fb == 0.0 {
         return b;
     }

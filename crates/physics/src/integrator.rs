@@ -82,6 +82,7 @@ pub fn vector_size<const N: usize>(y0: &[f64; N], y1: &[f64; N], components: Ran
 }
 
 /// One accepted step with its continuous extension (4th order).
+#[derive(Clone, Debug, PartialEq)]
 pub struct DenseStep<const N: usize> {
     pub t0: f64,
     pub t1: f64,
@@ -89,7 +90,61 @@ pub struct DenseStep<const N: usize> {
     coeffs: [[f64; N]; 5],
 }
 
+/// A [`DenseStep`] as plain numbers, for a snapshot: t0, t1, then y1 and the five
+/// coefficient rows, N values each.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StoredStep {
+    pub t0: f64,
+    pub t1: f64,
+    pub rows: Vec<f64>,
+}
+
+/// Where an advance's last step ends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Landing {
+    /// On the end time: the last step is cut short to land there.
+    Exact,
+    /// At or past the end time: every step takes the size the error control chose,
+    /// and the caller interpolates the last one at the end time (as CVODE's
+    /// `CV_NORMAL` does), so that the steps do not depend on where the caller stops.
+    Beyond,
+}
+
 impl<const N: usize> DenseStep<N> {
+    pub fn stored(&self) -> StoredStep {
+        let rows = std::iter::once(&self.y1).chain(&self.coeffs);
+        StoredStep {
+            t0: self.t0,
+            t1: self.t1,
+            rows: rows.flatten().copied().collect(),
+        }
+    }
+
+    /// The step of [`Self::stored`]; None unless it has 6 N finite values and
+    /// t0 <= t1, both finite.
+    pub fn from_stored(s: &StoredStep) -> Option<Self> {
+        let usable = s.rows.len() == 6 * N
+            && s.rows.iter().all(|v| v.is_finite())
+            && s.t0.is_finite()
+            && s.t1.is_finite()
+            && s.t0 <= s.t1;
+        if !usable {
+            return None;
+        }
+        let row = |r: usize| -> [f64; N] { std::array::from_fn(|i| s.rows[r * N + i]) };
+        Some(DenseStep {
+            t0: s.t0,
+            t1: s.t1,
+            y1: row(0),
+            coeffs: std::array::from_fn(|r| row(r + 1)),
+        })
+    }
+
+    /// Component i at t0, as the step started from it.
+    pub fn start_component(&self, i: usize) -> f64 {
+        self.coeffs[0][i]
+    }
+
     /// The interpolated state at t in [t0, t1].
     pub fn state_at(&self, t: f64) -> [f64; N] {
         std::array::from_fn(|i| self.component_at(i, t))
@@ -215,11 +270,13 @@ impl Dopri5 {
         (SAFETY * integral / proportional).clamp(MIN_SHRINK, MAX_GROWTH)
     }
 
-    /// Integrates from *t to t_end, calling `on_step` after every accepted step.
+    /// Integrates from *t to t_end, or past it ([`Landing::Beyond`]), calling
+    /// `on_step` after every accepted step.
     /// `derivative` must be f(*t, *y) (the caller usually has it already); it is
     /// updated along with *t and *y. In a successful advance the last call of
     /// `sys.derivative` is the one at the final (t, y).
     /// On error, *t, *y and `derivative` hold the last accepted step.
+    #[allow(clippy::too_many_arguments)]
     pub fn advance<const N: usize, S: OdeSystem<N>>(
         &mut self,
         sys: &mut S,
@@ -227,6 +284,7 @@ impl Dopri5 {
         y: &mut [f64; N],
         derivative: &mut [f64; N],
         t_end: f64,
+        landing: Landing,
         mut on_step: impl FnMut(&mut S, &DenseStep<N>),
     ) -> Result<(), ModelError> {
         if t_end < *t {
@@ -253,7 +311,9 @@ impl Dopri5 {
                 });
             }
             let remaining = t_end - *t;
-            let last = h >= remaining * (1.0 - 1e-12) || *t + h >= t_end;
+            let reaches = h >= remaining * (1.0 - 1e-12) || *t + h >= t_end;
+            // Past the end, a step within round-off of it lands on it all the same.
+            let last = reaches && (landing == Landing::Exact || h <= remaining * (1.0 + 1e-12));
             let h_try = if last { remaining } else { h };
             let min_step = MIN_STEP_FRACTION * t.abs().max(span).max(1.0);
             if h_try < min_step && !last {
@@ -406,6 +466,36 @@ mod tests {
     }
 
     #[test]
+    fn a_stored_step_is_the_same_step() {
+        let mut ode = Decay {
+            poison_after: f64::INFINITY,
+        };
+        let mut integ = Dopri5::new(1e-9, 1e-12, 0.5);
+        let (mut t, mut y, mut k1) = (0.0, [1.0; LEN], [0.0; LEN]);
+        ode.derivative(t, &y, &mut k1);
+        let mut last = None;
+        integ
+            .advance(
+                &mut ode,
+                &mut t,
+                &mut y,
+                &mut k1,
+                0.3,
+                Landing::Beyond,
+                |_, s| last = Some(s.clone()),
+            )
+            .unwrap();
+        let step = last.unwrap();
+        assert_eq!(DenseStep::from_stored(&step.stored()), Some(step.clone()));
+        let mut bad = step.stored();
+        bad.rows.pop();
+        assert_eq!(DenseStep::<LEN>::from_stored(&bad), None);
+        bad = step.stored();
+        bad.rows[3] = f64::NAN;
+        assert_eq!(DenseStep::<LEN>::from_stored(&bad), None);
+    }
+
+    #[test]
     fn solves_linear_decay_to_tolerance_and_lands_exactly_on_the_end_time() {
         let mut ode = Decay {
             poison_after: f64::INFINITY,
@@ -417,11 +507,19 @@ mod tests {
         let mut k1 = [0.0; LEN];
         ode.derivative(t, &y, &mut k1);
         integ
-            .advance(&mut ode, &mut t, &mut y, &mut k1, end, |_, step| {
-                let tm = 0.5 * (step.t0 + step.t1);
-                let exact = (-tm).exp();
-                worst_dense = worst_dense.max((step.component_at(0, tm) - exact).abs());
-            })
+            .advance(
+                &mut ode,
+                &mut t,
+                &mut y,
+                &mut k1,
+                end,
+                Landing::Exact,
+                |_, step| {
+                    let tm = 0.5 * (step.t0 + step.t1);
+                    let exact = (-tm).exp();
+                    worst_dense = worst_dense.max((step.component_at(0, tm) - exact).abs());
+                },
+            )
             .unwrap();
         assert_eq!(t, end);
         for (i, yi) in y.iter().enumerate() {
@@ -433,6 +531,61 @@ mod tests {
         }
         // The continuous extension is 4th order: well inside 1e-7 at these steps.
         assert!(worst_dense < 1e-7, "{worst_dense}");
+    }
+
+    /// Past the end, the steps are those of one run to the last end: stopping on
+    /// the way changes nothing, and the state at each stop is the last step's
+    /// interpolation there; exactly, each stop cuts a step short.
+    #[test]
+    fn landing_beyond_takes_the_steps_of_one_run_whatever_the_stops() {
+        let run = |ends: &[f64], landing: Landing| {
+            let mut ode = Decay {
+                poison_after: f64::INFINITY,
+            };
+            let mut integ = Dopri5::new(1e-9, 1e-12, 0.5);
+            let (mut t, mut y, mut k1) = (0.0, [1.0; LEN], [0.0; LEN]);
+            ode.derivative(t, &y, &mut k1);
+            let (mut steps, mut at_ends) = (Vec::new(), Vec::new());
+            let mut last: Option<DenseStep<LEN>> = None;
+            for &end in ends {
+                if let Some(step) = last.as_ref().filter(|s| s.t1 >= end) {
+                    at_ends.push(step.state_at(end));
+                    continue;
+                }
+                integ
+                    .advance(
+                        &mut ode,
+                        &mut t,
+                        &mut y,
+                        &mut k1,
+                        end,
+                        landing,
+                        |_, step| {
+                            steps.push(step.t1);
+                            last = Some(step.clone());
+                        },
+                    )
+                    .unwrap();
+                assert!(t >= end);
+                let step = last.as_ref().unwrap();
+                at_ends.push(step.state_at(end));
+            }
+            (steps, at_ends)
+        };
+        let stops: Vec<f64> = (1..=100).map(|i| i as f64 * 0.01).collect();
+        let (once, _) = run(&[1.0], Landing::Beyond);
+        let (stopping, at_stops) = run(&stops, Landing::Beyond);
+        assert_eq!(once, stopping);
+        assert!(stopping.len() < stops.len(), "{} steps", stopping.len());
+        for (end, y) in stops.iter().zip(&at_stops) {
+            let exact = (-end).exp();
+            assert!((y[0] - exact).abs() < 1e-8, "{end}: {} vs {exact}", y[0]);
+        }
+        let (exact_stops, _) = run(&stops, Landing::Exact);
+        assert!(exact_stops.len() >= stops.len());
+        // A step within round-off of the end lands on it in either mode.
+        let (near, _) = run(&[once[0] * (1.0 - 1e-13)], Landing::Beyond);
+        assert_eq!(near.last(), Some(&(once[0] * (1.0 - 1e-13))));
     }
 
     /// A decaying rotation in the plane, dy/dt = A y with A commuting with every
@@ -468,6 +621,7 @@ mod tests {
                 &mut y,
                 &mut k1,
                 3.0,
+                Landing::Exact,
                 |_, _| {},
             )
             .unwrap();
@@ -502,7 +656,15 @@ mod tests {
         let mut k1 = [0.0; LEN];
         ode.derivative(t, &y, &mut k1);
         let err = integ
-            .advance(&mut ode, &mut t, &mut y, &mut k1, 1.0, |_, _| {})
+            .advance(
+                &mut ode,
+                &mut t,
+                &mut y,
+                &mut k1,
+                1.0,
+                Landing::Exact,
+                |_, _| {},
+            )
             .unwrap_err();
         assert!(
             matches!(err, ModelError::NonFiniteState { time } if time == t),
@@ -521,7 +683,15 @@ mod tests {
         let mut integ = Dopri5::new(1e-6, 1e-9, 0.05);
         let (mut t, mut y) = (1.0, [1.0; LEN]);
         assert!(matches!(
-            integ.advance(&mut ode, &mut t, &mut y, &mut [0.0; LEN], 0.5, |_, _| {}),
+            integ.advance(
+                &mut ode,
+                &mut t,
+                &mut y,
+                &mut [0.0; LEN],
+                0.5,
+                Landing::Exact,
+                |_, _| {}
+            ),
             Err(ModelError::TimeGoesBackwards { .. })
         ));
         assert_eq!((t, y), (1.0, [1.0; LEN]));

@@ -188,6 +188,10 @@ pub struct SolverParams {
     pub abs_tol: f64,
     /// Largest internal step, s.
     pub max_step: f64,
+    /// Whether, between changes of inputs, parameters or state, the integrator's
+    /// steps go past the communication points, the state there being interpolated
+    /// (docs/model.md, "Communication points"); off, every step ends on them.
+    pub step_past_communication_points: bool,
 }
 
 impl Default for SolverParams {
@@ -197,6 +201,7 @@ impl Default for SolverParams {
             rel_tol: 1e-6,
             abs_tol: 1e-9,
             max_step: 0.05,
+            step_past_communication_points: false,
         }
     }
 }

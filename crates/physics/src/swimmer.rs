@@ -13,7 +13,7 @@ use super::dynamics::{Dynamics, Evaluation, State, state};
 use super::envelope::Envelope;
 use super::gait::{self, N_FILTERS};
 use super::geometry::half_axes;
-use super::integrator::{self, Dopri5, OdeSystem};
+use super::integrator::{self, DenseStep, Dopri5, Landing, OdeSystem, StoredStep};
 use super::kinematics::HeadState;
 use super::loads;
 use super::math::{Mat3, Quat, Real, Vec3};
@@ -21,8 +21,9 @@ use super::outputs::{BENDING_STATIONS, Outputs};
 use super::params::{GaitInputs, Params, Tunables};
 
 /// Version of the [`Snapshot`] layout (2: the 3-D model; 3: gait laws 3 and 4, 24
-/// filters and 67 states; 4: the integrator's remembered error, for its PI step control).
-pub const SNAPSHOT_VERSION: u32 = 4;
+/// filters and 67 states; 4: the integrator's remembered error, for its PI step control;
+/// 5: the step past the swimmer's time and the landing of the next advance).
+pub const SNAPSHOT_VERSION: u32 = 5;
 
 /// The dynamics with the gait inputs held over an integration interval.
 struct HeldInputs<'a> {
@@ -86,6 +87,43 @@ impl HeldInputs<'_> {
     }
 }
 
+/// The integrator's last step when it ended past the swimmer's time
+/// (docs/model.md, "Communication points"): the swimmer's state is this step's
+/// interpolation at its time, and the next advance with the same inputs goes on
+/// from the step's end.
+#[derive(Clone, Debug, PartialEq)]
+struct Pending {
+    step: DenseStep<{ state::LEN }>,
+    /// dy/dt at the step's end: the next step's first stage.
+    derivative: State,
+}
+
+/// A [`Pending`] step as plain numbers, for a snapshot.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StoredPending {
+    pub step: StoredStep,
+    pub derivative: Vec<f64>,
+}
+
+impl Pending {
+    fn stored(&self) -> StoredPending {
+        StoredPending {
+            step: self.step.stored(),
+            derivative: self.derivative.to_vec(),
+        }
+    }
+
+    /// None unless the numbers make a step past `time`, with a finite derivative.
+    fn from_stored(s: &StoredPending, time: f64) -> Option<Pending> {
+        let step = DenseStep::from_stored(&s.step).filter(|p| p.t0 <= time && time < p.t1)?;
+        let derivative: State = s.derivative.as_slice().try_into().ok()?;
+        derivative
+            .iter()
+            .all(|d| d.is_finite())
+            .then_some(Pending { step, derivative })
+    }
+}
+
 /// Everything needed to resume a run exactly (serde-serialisable).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {
@@ -97,6 +135,14 @@ pub struct Snapshot {
     pub integrator: Dopri5,
     pub tracker: CycleTracker,
     pub unwrapped: Unwrapped,
+    /// The integrator's step past `time`, if its last advance ended inside one.
+    /// A snapshot written before it existed (version 4) still parses, so that its
+    /// version, not a missing field, is what refuses it.
+    #[serde(default)]
+    pub pending: Option<StoredPending>,
+    /// Whether the next advance lands exactly on its end time.
+    #[serde(default)]
+    pub land_exactly: bool,
 }
 
 /// Instantaneous diagnostics beyond the outputs, for verification; world frame.
@@ -135,6 +181,13 @@ pub struct Swimmer {
     diagnostics: Diagnostics,
     /// dy/dt at (time, y) with the current inputs: the next step's first stage.
     derivative: State,
+    /// The integrator's step past `time`, while the inputs it was taken with hold.
+    pending: Option<Pending>,
+    /// Whether the next advance ends its last step on its end time ([`Landing::Exact`])
+    /// rather than past it: after a change of inputs, parameters or state, since an
+    /// importer that changes them at one communication point usually changes them
+    /// at the next one, where a step past it would be thrown away.
+    land_exactly: bool,
 }
 
 impl Swimmer {
@@ -172,6 +225,8 @@ impl Swimmer {
                 tail_lateral: [0.0; 3],
             },
             derivative: [0.0; state::LEN],
+            pending: None,
+            land_exactly: false,
             dynamics,
         };
         swimmer.refresh();
@@ -210,8 +265,16 @@ impl Swimmer {
     pub fn set_inputs(&mut self, inputs: GaitInputs) -> Result<(), ModelError> {
         inputs.validate()?;
         self.inputs = inputs;
-        self.refresh();
+        self.restart_here();
         Ok(())
+    }
+
+    /// After a change of inputs, parameters or state: the integrator goes on from
+    /// the swimmer's own (time, y), and lands its next advance exactly.
+    fn restart_here(&mut self) {
+        self.pending = None;
+        self.land_exactly = true;
+        self.refresh();
     }
 
     /// Changes the tunable parameters; nothing changes on error.
@@ -221,7 +284,7 @@ impl Swimmer {
         self.dynamics.resistance.cd2 = tunables.cd2;
         self.dynamics.resistance.cp = tunables.cp;
         self.dynamics.time_constant = tunables.time_constant;
-        self.refresh();
+        self.restart_here();
         Ok(())
     }
 
@@ -230,6 +293,12 @@ impl Swimmer {
     /// `t_end` is counted at `t_end`, with the metrics of the crossing itself. On
     /// error the swimmer stays at the last accepted internal step, whose time the
     /// error reports.
+    ///
+    /// With `solver.step_past_communication_points`, and unless the inputs,
+    /// parameters or state changed since the last advance, the integrator's steps
+    /// do not stop at `t_end`: the state there is the last step's interpolation
+    /// (docs/model.md, "Communication points"), and the next advance goes on from
+    /// that step's end.
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), ModelError> {
         if !t_end.is_finite() {
             return Err(ModelError::InvalidInput {
@@ -238,36 +307,133 @@ impl Swimmer {
                 reason: "must be finite",
             });
         }
+        if t_end < self.time {
+            return Err(ModelError::TimeGoesBackwards {
+                time: self.time,
+                target: t_end,
+            });
+        }
+        if t_end == self.time {
+            return Ok(());
+        }
         let window = CROSSING_TOLERANCE * t_end.abs().max(t_end - self.time);
+        let mut ahead = self.tracker.take_ahead();
+        let result = self.integrate_to(t_end, &mut ahead);
+        if result.is_ok() {
+            let mut sys = HeldInputs::new(&mut self.dynamics, self.inputs.to_array());
+            let tracker = &mut self.tracker;
+            CycleTracker::for_each_crossing_ahead(
+                self.time,
+                &self.y,
+                &self.derivative,
+                window,
+                &mut ahead,
+                |crossing| sys.record_crossing(tracker, &crossing),
+            );
+        }
+        self.tracker.set_ahead(ahead);
+        match result {
+            // The evaluation at the final state: its buffers are the outputs'.
+            Ok(latest) => {
+                self.observe(latest);
+                Ok(())
+            }
+            // The last evaluation was a refused trial: evaluate the kept state afresh.
+            Err(e) => {
+                self.refresh();
+                Err(e)
+            }
+        }
+    }
+
+    /// Moves (time, y, derivative) to `t_end`, through what is left of a pending step
+    /// and then the integrator's steps, recording the crossings on the way; the
+    /// evaluation at the new state, whose buffers the workspace holds.
+    fn integrate_to(
+        &mut self,
+        t_end: f64,
+        ahead: &mut Option<i64>,
+    ) -> Result<Evaluation, ModelError> {
+        if let Some(pending) = self.pending.take() {
+            let step = &pending.step;
+            let to_phase = if t_end < step.t1 {
+                step.component_at(state::PHASE, t_end)
+            } else {
+                step.y1[state::PHASE]
+            };
+            let mut sys = HeldInputs::new(&mut self.dynamics, self.inputs.to_array());
+            let tracker = &mut self.tracker;
+            CycleTracker::for_each_crossing(step, (self.y[state::PHASE], to_phase), ahead, |c| {
+                sys.record_crossing(tracker, &c)
+            });
+            if t_end < step.t1 {
+                let y = step.state_at(t_end);
+                self.pending = Some(pending);
+                return Ok(self.move_to(t_end, y));
+            }
+            (self.time, self.y, self.derivative) = (step.t1, step.y1, pending.derivative);
+            self.unwrap_attitude();
+            if t_end == self.time {
+                return Ok(self.evaluate_here());
+            }
+        }
+        let landing = if self.land_exactly || !self.params.solver.step_past_communication_points {
+            Landing::Exact
+        } else {
+            Landing::Beyond
+        };
+        self.land_exactly = false;
         let mut sys = HeldInputs::new(&mut self.dynamics, self.inputs.to_array());
         let (tracker, unwrapped) = (&mut self.tracker, &mut self.unwrapped);
-        let mut ahead = tracker.take_ahead();
         let mut phase0 = self.y[state::PHASE];
+        let mut past_end = None;
         let (time, y, k1) = (&mut self.time, &mut self.y, &mut self.derivative);
-        let result = self
-            .integrator
-            .advance(&mut sys, time, y, k1, t_end, |sys, step| {
-                CycleTracker::for_each_crossing(step, phase0, &mut ahead, |crossing| {
-                    sys.record_crossing(tracker, &crossing)
+        self.integrator
+            .advance(&mut sys, time, y, k1, t_end, landing, |sys, step| {
+                let to_phase = if step.t1 > t_end {
+                    past_end = Some(step.clone());
+                    step.component_at(state::PHASE, t_end)
+                } else {
+                    *unwrapped = Attitude::of(&Dynamics::head_state(&step.y1)).unwrap(*unwrapped);
+                    step.y1[state::PHASE]
+                };
+                CycleTracker::for_each_crossing(step, (phase0, to_phase), ahead, |c| {
+                    sys.record_crossing(tracker, &c)
                 });
                 phase0 = step.y1[state::PHASE];
-                *unwrapped = Attitude::of(&Dynamics::head_state(&step.y1)).unwrap(*unwrapped);
-            });
-        if result.is_ok() && sys.latest.is_some() {
-            CycleTracker::for_each_crossing_ahead(*time, y, k1, window, &mut ahead, |crossing| {
-                sys.record_crossing(tracker, &crossing)
-            });
+            })?;
+        let latest = sys.latest.expect("an advance over a span takes a step");
+        match past_end {
+            Some(step) => {
+                let y = step.state_at(t_end);
+                self.pending = Some(Pending {
+                    step,
+                    derivative: self.derivative,
+                });
+                Ok(self.move_to(t_end, y))
+            }
+            None => Ok(latest),
         }
-        tracker.set_ahead(ahead);
-        match (&result, sys.latest) {
-            // The last evaluation was at the final state: its buffers are the outputs'.
-            (Ok(()), Some(latest)) => self.observe(latest),
-            // Nothing was integrated: nothing changed.
-            (Ok(()), None) => {}
-            // The last evaluation was a refused trial: evaluate the kept state afresh.
-            (Err(_), _) => self.refresh(),
-        }
-        result
+    }
+
+    /// The swimmer at (t, y) inside the pending step, evaluated there.
+    fn move_to(&mut self, t: f64, y: State) -> Evaluation {
+        (self.time, self.y) = (t, y);
+        self.unwrap_attitude();
+        self.evaluate_here()
+    }
+
+    /// Heading and roll unwrapped against the attitude at the current state.
+    fn unwrap_attitude(&mut self) {
+        self.unwrapped = Attitude::of(&Dynamics::head_state(&self.y)).unwrap(self.unwrapped);
+    }
+
+    /// The derivative at the current state, and the evaluation whose buffers the
+    /// workspace then holds.
+    fn evaluate_here(&mut self) -> Evaluation {
+        let targets = self.inputs.to_array();
+        self.dynamics
+            .evaluate(&self.y, &targets, &mut self.derivative)
     }
 
     /// Advances by `dt` seconds.
@@ -407,6 +573,8 @@ impl Swimmer {
             integrator: self.integrator.clone(),
             tracker: self.tracker.clone(),
             unwrapped: self.unwrapped,
+            pending: self.pending.as_ref().map(Pending::stored),
+            land_exactly: self.land_exactly,
         }
     }
 
@@ -448,6 +616,13 @@ impl Swimmer {
                 return incompatible("different fixed parameters".into());
             }
         }
+        let pending = match &snapshot.pending {
+            Some(stored) => match Pending::from_stored(stored, snapshot.time) {
+                Some(p) => Some(p),
+                None => return incompatible("an unusable step past its time".into()),
+            },
+            None => None,
+        };
         snapshot.inputs.validate()?;
         snapshot.params.tunables().validate()?;
         self.set_tunables(snapshot.params.tunables())?;
@@ -458,15 +633,14 @@ impl Swimmer {
         self.tracker = snapshot.tracker.clone();
         self.unwrapped = snapshot.unwrapped;
         self.refresh();
+        self.pending = pending;
+        self.land_exactly = snapshot.land_exactly;
         Ok(())
     }
 
     /// Recomputes the derivative, outputs and diagnostics at the current state.
     fn refresh(&mut self) {
-        let targets = self.inputs.to_array();
-        let evaluation = self
-            .dynamics
-            .evaluate(&self.y, &targets, &mut self.derivative);
+        let evaluation = self.evaluate_here();
         self.observe(evaluation);
     }
 

@@ -159,14 +159,12 @@ fn a_snapshot_of_the_previous_layout_is_refused_by_its_version() {
     let mut s = Swimmer::paper_initial();
     s.advance_to(0.3).unwrap();
     let mut old = serde_json::to_value(s.snapshot()).unwrap();
-    // Version 3 had no remembered error in the integrator.
-    old["version"] = serde_json::json!(3);
-    old["integrator"]
-        .as_object_mut()
-        .unwrap()
-        .remove("previous_error")
-        .unwrap();
+    // Version 4 had no step past the swimmer's time, nor a landing to remember.
+    old["version"] = serde_json::json!(4);
+    let fields = old.as_object_mut().unwrap();
+    fields.remove("pending").unwrap();
+    fields.remove("land_exactly").unwrap();
     let parsed: eel_physics::Snapshot = serde_json::from_value(old).unwrap();
     let err = Swimmer::from_snapshot(&parsed).unwrap_err().to_string();
-    assert!(err.contains("version 3"), "{err}");
+    assert!(err.contains("version 4"), "{err}");
 }

@@ -231,6 +231,9 @@ impl Swimmer {
         }
         self.time = time;
         self.outputs.time = time;
+        // A step past the old time says nothing of the state at the new one.
+        self.pending = None;
+        self.land_exactly = true;
         Ok(())
     }
 
@@ -261,9 +264,10 @@ impl Swimmer {
             return Ok(());
         }
         let (old_y, old_inputs) = (self.y, self.inputs);
+        let (old_pending, old_landing) = (self.pending.take(), self.land_exactly);
         self.y.copy_from_slice(y);
         self.inputs = inputs;
-        self.refresh();
+        self.restart_here();
         let non_finite_derivative = self.derivative.iter().position(|d| !d.is_finite());
         if non_finite_derivative.is_none() && all_finite(&self.outputs) {
             return Ok(());
@@ -271,6 +275,7 @@ impl Swimmer {
         self.y = old_y;
         self.inputs = old_inputs;
         self.refresh();
+        (self.pending, self.land_exactly) = (old_pending, old_landing);
         let (index, reason) = match (largest_change(&old_y, y), non_finite_derivative) {
             (Some(index), _) => (
                 index,
