@@ -275,7 +275,8 @@ impl Dopri5 {
     /// `derivative` must be f(*t, *y) (the caller usually has it already); it is
     /// updated along with *t and *y. In a successful advance the last call of
     /// `sys.derivative` is the one at the final (t, y).
-    /// On error, *t, *y and `derivative` hold the last accepted step.
+    /// On error, *t, *y and `derivative` hold the last accepted step. Returns the last
+    /// step if it ended past t_end ([`Landing::Beyond`]), for the caller to interpolate.
     #[allow(clippy::too_many_arguments)]
     pub fn advance<const N: usize, S: OdeSystem<N>>(
         &mut self,
@@ -286,7 +287,7 @@ impl Dopri5 {
         t_end: f64,
         landing: Landing,
         mut on_step: impl FnMut(&mut S, &DenseStep<N>),
-    ) -> Result<(), ModelError> {
+    ) -> Result<Option<DenseStep<N>>, ModelError> {
         if t_end < *t {
             return Err(ModelError::TimeGoesBackwards {
                 time: *t,
@@ -295,13 +296,14 @@ impl Dopri5 {
         }
         let span = t_end - *t;
         if span == 0.0 {
-            return Ok(());
+            return Ok(None);
         }
         let step_limit = self.step_budget(span);
         let k1 = derivative;
         let mut steps = 0usize;
         let mut h = self.next_step.min(self.max_step);
         let mut rejected_last = false;
+        let mut past_end = None;
         while *t < t_end {
             steps += 1;
             if steps > step_limit {
@@ -332,6 +334,9 @@ impl Dopri5 {
                 *k1 = trial.k[6];
                 self.accepted_steps += 1;
                 on_step(sys, &dense);
+                if t1 > t_end {
+                    past_end = Some(dense);
+                }
                 let factor = self.accepted_step_factor(norm);
                 let factor = if rejected_last {
                     factor.min(1.0)
@@ -365,7 +370,7 @@ impl Dopri5 {
             }
         }
         self.next_step = h.min(self.max_step);
-        Ok(())
+        Ok(past_end)
     }
 
     /// One Dormand-Prince step: the 5th-order solution, all seven stages (FSAL) and the error.
@@ -379,24 +384,23 @@ impl Dopri5 {
     ) -> Trial<N> {
         let mut k = [[0.0; N]; 7];
         k[0] = *k1;
-        let rows: [(f64, &[f64]); 6] = [
-            (C2, &[A21]),
-            (C3, &[A31, A32]),
-            (C4, &[A41, A42, A43]),
-            (C5, &[A51, A52, A53, A54]),
-            (1.0, &[A61, A62, A63, A64, A65]),
-            (1.0, &[A71, 0.0, A73, A74, A75, A76]),
-        ];
-        let mut y1 = *y;
-        for (s, (c, a)) in rows.iter().enumerate() {
-            let ys: [f64; N] = std::array::from_fn(|i| {
-                y[i] + h * a.iter().zip(&k).map(|(aj, kj)| aj * kj[i]).sum::<f64>()
-            });
-            let mut dy = [0.0; N];
-            sys.derivative(t + c * h, &ys, &mut dy);
-            k[s + 1] = dy;
-            y1 = ys;
-        }
+        let mut stage = |k: &mut [[f64; N]; 7], s: usize, c: f64, ys: &[f64; N]| {
+            sys.derivative(t + c * h, ys, &mut k[s]);
+        };
+        // Each stage's weights as an array of its own length, so that every sum has a
+        // fixed number of terms (unrolled whatever the caller's size).
+        let ys = stage_state(y, h, [A21], &k);
+        stage(&mut k, 1, C2, &ys);
+        let ys = stage_state(y, h, [A31, A32], &k);
+        stage(&mut k, 2, C3, &ys);
+        let ys = stage_state(y, h, [A41, A42, A43], &k);
+        stage(&mut k, 3, C4, &ys);
+        let ys = stage_state(y, h, [A51, A52, A53, A54], &k);
+        stage(&mut k, 4, C5, &ys);
+        let ys = stage_state(y, h, [A61, A62, A63, A64, A65], &k);
+        stage(&mut k, 5, 1.0, &ys);
+        let y1 = stage_state(y, h, [A71, 0.0, A73, A74, A75, A76], &k);
+        stage(&mut k, 6, 1.0, &y1);
         self.evaluations += 6;
         let error = std::array::from_fn(|i| {
             h * (E1 * k[0][i]
@@ -408,6 +412,17 @@ impl Dopri5 {
         });
         Trial { y1, k, error }
     }
+}
+
+/// y + h (a_1 k_1 + ... + a_J k_J), the terms summed in stage order.
+#[inline(always)]
+fn stage_state<const N: usize, const J: usize>(
+    y: &[f64; N],
+    h: f64,
+    a: [f64; J],
+    k: &[[f64; N]; 7],
+) -> [f64; N] {
+    std::array::from_fn(|i| y[i] + h * a.iter().zip(k).map(|(aj, kj)| aj * kj[i]).sum::<f64>())
 }
 
 /// The result of one attempted step.

@@ -386,22 +386,22 @@ impl Swimmer {
         let mut sys = HeldInputs::new(&mut self.dynamics, self.inputs.to_array());
         let (tracker, unwrapped) = (&mut self.tracker, &mut self.unwrapped);
         let mut phase0 = self.y[state::PHASE];
-        let mut past_end = None;
         let (time, y, k1) = (&mut self.time, &mut self.y, &mut self.derivative);
-        self.integrator
-            .advance(&mut sys, time, y, k1, t_end, landing, |sys, step| {
-                let to_phase = if step.t1 > t_end {
-                    past_end = Some(step.clone());
-                    step.component_at(state::PHASE, t_end)
-                } else {
-                    *unwrapped = Attitude::of(&Dynamics::head_state(&step.y1)).unwrap(*unwrapped);
-                    step.y1[state::PHASE]
-                };
-                CycleTracker::for_each_crossing(step, (phase0, to_phase), ahead, |c| {
-                    sys.record_crossing(tracker, &c)
-                });
-                phase0 = step.y1[state::PHASE];
-            })?;
+        let past_end =
+            self.integrator
+                .advance(&mut sys, time, y, k1, t_end, landing, |sys, step| {
+                    let to_phase = if step.t1 > t_end {
+                        step.component_at(state::PHASE, t_end)
+                    } else {
+                        *unwrapped =
+                            Attitude::of(&Dynamics::head_state(&step.y1)).unwrap(*unwrapped);
+                        step.y1[state::PHASE]
+                    };
+                    CycleTracker::for_each_crossing(step, (phase0, to_phase), ahead, |c| {
+                        sys.record_crossing(tracker, &c)
+                    });
+                    phase0 = step.y1[state::PHASE];
+                })?;
         let latest = sys.latest.expect("an advance over a span takes a step");
         match past_end {
             Some(step) => {
