@@ -15,7 +15,8 @@ use super::kinematics::{
 };
 use super::loads;
 use super::math::known::{
-    Axis, C, Cross, Dot, Flat, FrameRef, I, InPlane, Kind, Normal, O, Plane, Scalar, Scalar3,
+    Axis, C, Cross, Dot, Flat, Forms, FrameRef, I, InPlane, Kind, NearPlane, Normal, O, Plane,
+    Scalar, Scalar3,
     Space, Stores, Vector,
 };
 use super::math::{Quat, Real, Vec3, solve_spd6};
@@ -86,6 +87,22 @@ pub struct Workspace<T: Real = f64> {
     /// The kinematics above are of a body that stays in its plane (`in_plane`):
     /// every w along e3.
     in_plane: bool,
+    /// The kinematics above are the tangent of a body in its plane out of it
+    /// ([`NearPlane`]): every value out of the plane is zero.
+    near_plane: bool,
+}
+
+impl<T: Real> Workspace<T> {
+    /// The kinds of the kinematics in the workspace.
+    fn forms(&self) -> Forms {
+        if self.in_plane {
+            Forms::InPlane
+        } else if self.near_plane {
+            Forms::NearPlane
+        } else {
+            Forms::Space
+        }
+    }
 }
 
 impl<T: Real> Workspace<T> {
@@ -102,6 +119,7 @@ impl<T: Real> Workspace<T> {
             internal_moment: vec![z; n + 1],
             tail_force: z,
             in_plane: false,
+            near_plane: false,
         }
     }
 }
@@ -490,10 +508,11 @@ impl<T: Real> Dynamics<T> {
         let head = Self::head_state(y);
         let water = Self::water(&head, y);
         let planar = self.stays_in_plane(head.v0_head, head.w0_head, &water);
+        let near = !planar && self.stays_near_plane(head.v0_head, head.w0_head, &water);
         let w = &mut self.work;
-        w.in_plane = planar;
+        (w.in_plane, w.near_plane) = (planar, near);
         body_kinematics(
-            planar,
+            w.forms(),
             &head,
             &w.shape,
             water.current,
@@ -555,21 +574,21 @@ impl<T: Real> Dynamics<T> {
         let head = *head;
         let water = Self::water(&head, y);
         // Decided with the kinematics, which this evaluation's loads read.
-        let planar = self.work.in_plane;
+        let forms = self.work.forms();
         let tail = self.tail_load(&water);
         let nose = self.nose(&head, &water);
-        let system = if planar {
-            self.assemble_in_plane(&water, &nose, tail)
-        } else {
-            self.assemble::<Space>(&water, &nose, tail)
+        let system = match forms {
+            Forms::InPlane => self.assemble_in_plane(&water, &nose, tail),
+            Forms::NearPlane => self.assemble::<NearPlane>(&water, &nose, tail),
+            Forms::Space => self.assemble::<Space>(&water, &nose, tail),
         };
         let q = solve_spd6(&system.m, &system.b).unwrap_or([T::cst(f64::NAN); 6]);
         let (acc, ang_acc) = (Vec3::new(q[0], q[1], q[2]), Vec3::new(q[3], q[4], q[5]));
         let nose_force = self.nose_force(&nose, acc);
-        let [fluid, gravity, kinetic] = if planar {
-            self.complete_loads_in_plane(acc, ang_acc, &water)
-        } else {
-            self.complete_loads::<Space>(acc, ang_acc, &water)
+        let [fluid, gravity, kinetic] = match forms {
+            Forms::InPlane => self.complete_loads_in_plane(acc, ang_acc, &water),
+            Forms::NearPlane => self.complete_loads::<NearPlane>(acc, ang_acc, &water),
+            Forms::Space => self.complete_loads::<Space>(acc, ang_acc, &water),
         };
         self.work.tail_force = tail;
         let power_fluid = self.fluid_power(fluid, &water, tail, nose_force);
@@ -621,16 +640,19 @@ impl<T: Real> Dynamics<T> {
     /// right-hand side leaves the sweep to them.
     pub fn internal_loads(&mut self) -> T {
         let w = &mut self.work;
-        let (sweep, power): (loads::Sweep<T>, loads::Power<T>) = if w.in_plane {
-            (
+        let (sweep, power): (loads::Sweep<T>, loads::Power<T>) = match w.forms() {
+            Forms::InPlane => (
                 loads::sweep_from_tail::<T, InPlane>,
                 loads::actuation_power::<T, InPlane>,
-            )
-        } else {
-            (
+            ),
+            Forms::NearPlane => (
+                loads::sweep_from_tail::<T, NearPlane>,
+                loads::actuation_power::<T, NearPlane>,
+            ),
+            Forms::Space => (
                 loads::sweep_from_tail::<T, Space>,
                 loads::actuation_power::<T, Space>,
-            )
+            ),
         };
         sweep(
             &self.geom,
@@ -951,10 +973,10 @@ impl<T: Real> Dynamics<T> {
 
     /// KE = (1/2) integral (mu |r'|^2 + w . R J R^T w), J, from the last kinematics.
     pub fn kinetic_energy(&self) -> T {
-        if self.work.in_plane {
-            self.kinetic_energy_in::<InPlane>()
-        } else {
-            self.kinetic_energy_in::<Space>()
+        match self.work.forms() {
+            Forms::InPlane => self.kinetic_energy_in::<InPlane>(),
+            Forms::NearPlane => self.kinetic_energy_in::<NearPlane>(),
+            Forms::Space => self.kinetic_energy_in::<Space>(),
         }
     }
 

@@ -31,7 +31,7 @@ use std::fmt::Debug;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 pub mod known;
-use known::{One, Zero};
+use known::{Eps, One, Zero};
 
 /// A real scalar: `f64`, or a dual number carrying a directional derivative.
 ///
@@ -56,7 +56,17 @@ pub trait Real:
     + Sub<Zero, Output = Self>
     + Mul<Zero, Output = Zero>
     + Mul<One, Output = Self>
+    + Mul<Eps, Output = Eps>
+    + Add<Eps, Output = Self>
+    + Sub<Eps, Output = Self>
 {
+    /// Whether the scalar has a first-order part (a dual number), so that a
+    /// near-plane evaluation ([`known::NearPlane`]) may be chosen over it.
+    const HAS_FIRST_ORDER: bool;
+    /// The first-order part (0 for f64).
+    fn first_order(self) -> f64;
+    /// e·ε: no value, first-order part e (0 for f64, which has none).
+    fn infinitesimal(e: f64) -> Self;
     /// A constant (zero derivative).
     fn cst(x: f64) -> Self;
     /// The value, without its derivative.
@@ -97,6 +107,15 @@ pub trait Real:
 }
 
 impl Real for f64 {
+    const HAS_FIRST_ORDER: bool = false;
+    #[inline]
+    fn first_order(self) -> f64 {
+        0.0
+    }
+    #[inline]
+    fn infinitesimal(_: f64) -> Self {
+        0.0
+    }
     #[inline]
     fn cst(x: f64) -> Self {
         x
@@ -151,6 +170,15 @@ impl Real for f64 {
 /// the chain rule over the same `libm` values as `f64`, so a dual's value is the
 /// plain evaluation's up to the rounding of num-dual's division (a times 1/b).
 impl Real for Dual64 {
+    const HAS_FIRST_ORDER: bool = true;
+    #[inline]
+    fn first_order(self) -> f64 {
+        self.eps
+    }
+    #[inline]
+    fn infinitesimal(e: f64) -> Self {
+        Dual64::new(0.0, e)
+    }
     #[inline]
     fn cst(x: f64) -> Self {
         Dual64::new(x, 0.0)

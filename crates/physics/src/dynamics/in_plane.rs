@@ -32,6 +32,23 @@ impl<T: Real> Dynamics<T> {
             && (self.gravity == 0.0
                 || (self.neutral && water.up.x.is_zero() && water.up.y.is_zero()))
     }
+
+    /// Whether this evaluation may take the near-plane forms ([`NearPlane`]): the
+    /// conditions of [`Self::stays_in_plane`] on the values alone, with a scalar
+    /// that has a first-order part (the tangent of a planar state out of its plane).
+    pub(super) fn stays_near_plane(&self, v0: Vec3<T>, w0: Vec3<T>, water: &Water<T>) -> bool {
+        let shape = &self.work.shape;
+        let none = |x: T| x.re() == 0.0;
+        T::HAS_FIRST_ORDER
+            && self.in_plane_forms
+            && (shape.is_planar() || shape.is_near_planar())
+            && none(v0.z)
+            && none(w0.x)
+            && none(w0.y)
+            && none(water.current.z)
+            && none(water.current_rate.z)
+            && (self.gravity == 0.0 || (self.neutral && none(water.up.x) && none(water.up.y)))
+    }
 }
 
 #[cfg(test)]
@@ -227,6 +244,61 @@ mod tests {
             let mut dy = [Dual64::from(0.0); state::LEN];
             dynamics.evaluate(&seeded(true), &ud, &mut dy);
             assert!(!dynamics.work.in_plane, "{name}: V0_z seeded");
+        }
+    }
+
+    /// A seed out of the plane at a planar state (every state and every input
+    /// seeded: a Jacobian-vector product's dense direction) takes the near-plane
+    /// forms, which give the general forms' values and first-order parts as numbers:
+    /// the first-order parts out of the plane of a product of two are zero in both.
+    #[test]
+    fn a_dense_seed_at_a_planar_state_takes_the_near_plane_forms_to_the_bit() {
+        for (name, params, y, u) in planar_points() {
+            let yd: State<Dual64> =
+                std::array::from_fn(|i| Dual64::new(y[i], 0.3 + 0.01 * i as f64));
+            let ud: [Dual64; N_FILTERS] =
+                std::array::from_fn(|k| Dual64::new(u[k], 0.2 - 0.02 * k as f64));
+            let mut dynamics = Dynamics::<Dual64>::new(&params);
+            let (dy_n, e_n, read_n) = evaluate(&mut dynamics, false, &yd, &ud);
+            assert!(!dynamics.work.near_plane, "{name}: general forms asked for");
+            dynamics.in_plane_forms = true;
+            let mut dy = [Dual64::from(0.0); state::LEN];
+            dynamics.evaluate(&yd, &ud, &mut dy);
+            assert!(dynamics.work.near_plane, "{name}: the near-plane forms");
+            assert!(dynamics.work.shape.is_near_planar(), "{name}: the shape too");
+            let (dy_g, e_g, read_g) = (dy_n, e_n, read_n);
+            let (dy_n, e_n, read_n) = {
+                let mut dy = [Dual64::from(0.0); state::LEN];
+                let e = dynamics.evaluate(&yd, &ud, &mut dy);
+                let swept_power = dynamics.internal_loads();
+                let head = Dynamics::head_state(&yd);
+                let (p, l) = dynamics.impulse(&head);
+                let kinetic = dynamics.kinetic_energy();
+                let mut read = vec![p, l, dynamics.centre_of_mass_offset(&head)];
+                read.push(Vec3::new(kinetic, swept_power, Dual64::from(0.0)));
+                let w = &dynamics.work;
+                for k in &w.cells {
+                    read.extend([k.point.d, k.point.vel, k.point.acc_free, k.v, k.spin, k.w]);
+                    read.push(k.spin_acc_free);
+                }
+                read.extend(w.nodes.iter().flat_map(|p| [p.d, p.vel, p.acc_free]));
+                read.extend(w.net_load.iter().chain(&w.spin_load));
+                read.extend(w.internal_force.iter().chain(&w.internal_moment));
+                (dy, e, read)
+            };
+            for part in [|d: Dual64| d.re, |d: Dual64| d.eps] {
+                let numbers = |v: &[Dual64]| v.iter().map(|d| part(*d)).collect::<Vec<f64>>();
+                let vectors = |v: &[Vec3<Dual64>]| {
+                    v.iter()
+                        .flat_map(|v| v.to_array())
+                        .map(part)
+                        .collect::<Vec<f64>>()
+                };
+                assert_same(name, &numbers(&dy_n), &numbers(&dy_g));
+                let (en, eg) = (evaluation_numbers(&e_n), evaluation_numbers(&e_g));
+                assert_same(name, &numbers(&en), &numbers(&eg));
+                assert_same(name, &vectors(&read_n), &vectors(&read_g));
+            }
         }
     }
 

@@ -2,7 +2,9 @@
 //! the body's shape (docs/model.md §3-D 4), one formula over the kinds of a [`Plane`].
 use super::head::HeadState;
 use super::shape::Shape;
-use crate::math::known::{Cross, Flat, Frame, I, InPlane, Normal, O, Plane, Scalar, Space, Stores};
+use crate::math::known::{
+    Cross, Flat, Forms, Frame, I, InPlane, NearPlane, Normal, O, Plane, Scalar, Space, Stores,
+};
 use crate::math::{Mat3, Real, Vec3};
 
 /// Kinematics of one backbone point, head-frame components.
@@ -72,22 +74,23 @@ fn node_kinematics<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
 }
 
 /// Head-frame kinematics of every node and segment; `current` is U_c in head
-/// components. `planar`: the shape is planar ([`Shape::is_planar`]) and the head
-/// moves in that plane (v0 and the current with no third head-frame component, w0
-/// along e3), so that every node and segment stays in the plane and every spin
-/// lies along e3: the same formulas with those components known to be zero.
+/// components. [`Forms::InPlane`]: the shape is planar ([`Shape::is_planar`]) and
+/// the head moves in that plane (v0 and the current with no third head-frame
+/// component, w0 along e3), so that every node and segment stays in the plane and
+/// every spin lies along e3: the same formulas with those components known to be
+/// zero; [`Forms::NearPlane`]: so are their values, their first-order parts are not.
 pub fn body_kinematics<T: Real>(
-    planar: bool,
+    forms: Forms,
     head: &HeadState<T>,
     shape: &Shape<T>,
     current: Vec3<T>,
     cells: &mut [CellKinematics<T>],
     nodes: &mut [PointKinematics<T>],
 ) {
-    if planar {
-        body_kinematics_in::<T, InPlane>(head, shape, current, cells, nodes);
-    } else {
-        body_kinematics_in::<T, Space>(head, shape, current, cells, nodes);
+    match forms {
+        Forms::InPlane => body_kinematics_in::<T, InPlane>(head, shape, current, cells, nodes),
+        Forms::NearPlane => body_kinematics_in::<T, NearPlane>(head, shape, current, cells, nodes),
+        Forms::Space => body_kinematics_in::<T, Space>(head, shape, current, cells, nodes),
     }
 }
 

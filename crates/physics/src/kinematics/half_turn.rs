@@ -6,7 +6,9 @@ use super::rodrigues::{
 };
 use crate::gait::Strain;
 use crate::math::Real;
-use crate::math::known::{Cross, Frame, I, InPlane, Kind, Normal, O, Plane, Scalar, Space, Vector};
+use crate::math::known::{
+    Cross, Frame, I, InPlane, Kind, NearPlane, Normal, O, Plane, Scalar, Space, Vector,
+};
 
 /// The half rotation E = exp(hat(theta)), theta = K h / 2, of one segment, with
 /// the spin J_r(theta) dtheta/dt it adds and that spin's rate. In the plane
@@ -109,6 +111,9 @@ pub(super) struct HalfTurns<T: Real> {
     /// K2 is exactly zero in every cell, value and rates: every theta is along
     /// t3, so E is a turn about t3, and the spins lie along t3.
     pub(super) planar: bool,
+    /// K2's values and rates are zero in every cell but their first-order parts
+    /// are not ([`NearPlane`]: the tangent of a planar shape out of its plane).
+    pub(super) near_planar: bool,
 }
 
 impl<T: Real> Default for HalfTurns<T> {
@@ -118,6 +123,7 @@ impl<T: Real> Default for HalfTurns<T> {
             spin: Default::default(),
             spin_rate: Default::default(),
             planar: false,
+            near_planar: false,
         }
     }
 }
@@ -130,6 +136,7 @@ impl<T: Real> HalfTurns<T> {
             spin: std::array::from_fn(|_| column()),
             spin_rate: std::array::from_fn(|_| column()),
             planar: false,
+            near_planar: false,
         }
     }
 
@@ -139,8 +146,15 @@ impl<T: Real> HalfTurns<T> {
         self.planar = strain
             .iter()
             .all(|k| k.k2.v.is_zero() && k.k2.d.is_zero() && k.k2.dd.is_zero());
+        self.near_planar = !self.planar
+            && T::HAS_FIRST_ORDER
+            && strain
+                .iter()
+                .all(|k| k.k2.v.re() == 0.0 && k.k2.d.re() == 0.0 && k.k2.dd.re() == 0.0);
         if self.planar {
             self.compute_in::<InPlane>(strain, half_length);
+        } else if self.near_planar {
+            self.compute_in::<NearPlane>(strain, half_length);
         } else {
             self.compute_in::<Space>(strain, half_length);
         }
@@ -183,6 +197,7 @@ impl<T: Real> HalfTurns<T> {
     pub(super) fn cells(&self, n: usize) -> HalfTurnsRef<'_, T> {
         HalfTurnsRef {
             planar: self.planar,
+            near_planar: self.near_planar,
             rotation: self.rotation.each_ref().map(|v| &v[..n]),
             spin: self.spin.each_ref().map(|v| &v[..n]),
             spin_rate: self.spin_rate.each_ref().map(|v| &v[..n]),
@@ -225,6 +240,7 @@ impl<T: Real> HalfTurnsMut<'_, T> {
 /// [`HalfTurns`]' columns cut to the cells, to read.
 pub(super) struct HalfTurnsRef<'a, T> {
     pub(super) planar: bool,
+    pub(super) near_planar: bool,
     rotation: [&'a [T]; 6],
     spin: [&'a [T]; 3],
     spin_rate: [&'a [T]; 3],
@@ -257,6 +273,7 @@ impl<T: Real> HalfTurnsRef<'_, T> {
         let (s, sr) = (&self.spin, &self.spin_rate);
         HalfTurnsRef {
             planar: self.planar,
+            near_planar: self.near_planar,
             rotation: [
                 &r[0][..n],
                 &r[1][..n],

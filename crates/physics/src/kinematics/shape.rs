@@ -7,7 +7,7 @@ use crate::gait::Strain;
 use crate::geometry::Geometry;
 use crate::jet::Jet;
 use crate::math::known::{
-    Flat, Frame, I, InPlane, Normal, O, Plane, Scalar, Space, Stores, Vector, Zero,
+    Flat, Frame, I, InPlane, NearPlane, Normal, O, Plane, Scalar, Space, Stores, Vector, Zero,
 };
 use crate::math::{Mat3, Real, Vec3};
 
@@ -94,12 +94,19 @@ impl<T: Real> Shape<T> {
         lift(&mut self.mid_spin_rate, &plain.mid_spin_rate, vec);
         lift(&mut self.half_turn_rate, &plain.half_turn_rate, vec);
         self.turns.planar = plain.turns.planar;
+        self.turns.near_planar = false;
     }
 
     /// K2 is exactly zero in every cell, value and rates: the body lies in its head
     /// frame's (t1, t2) plane, its frames are turns about e3 and its spins lie along e3.
     pub fn is_planar(&self) -> bool {
         self.turns.planar
+    }
+
+    /// K2 is zero in value and rates but not in its first-order part: the tangent of
+    /// a planar shape out of its plane ([`NearPlane`]).
+    pub fn is_near_planar(&self) -> bool {
+        self.turns.near_planar
     }
 
     /// Frames, spins and xi along the body (docs/model.md §3-D 4), from the strain
@@ -128,6 +135,8 @@ impl<T: Real> Shape<T> {
     pub(super) fn chain_positions(&mut self, h: f64) {
         if self.turns.planar {
             self.chain_positions_in::<InPlane>(h);
+        } else if self.turns.near_planar {
+            self.chain_positions_in::<NearPlane>(h);
         } else {
             self.chain_positions_in::<Space>(h);
         }
@@ -173,6 +182,8 @@ pub(super) fn chain_frames<T: Real>(
 ) {
     if turns.planar {
         chain_frames_in::<T, InPlane>(turns, mid_frame, node_frame);
+    } else if turns.near_planar {
+        chain_frames_in::<T, NearPlane>(turns, mid_frame, node_frame);
     } else {
         chain_frames_in::<T, Space>(turns, mid_frame, node_frame);
     }
@@ -210,6 +221,8 @@ pub(super) fn chain_spins<T: Real>(
 ) {
     if turns.planar {
         chain_spins_in::<T, InPlane>(turns, mid_spin, mid_spin_rate, half_turn_rate);
+    } else if turns.near_planar {
+        chain_spins_in::<T, NearPlane>(turns, mid_spin, mid_spin_rate, half_turn_rate);
     } else {
         chain_spins_in::<T, Space>(turns, mid_spin, mid_spin_rate, half_turn_rate);
     }

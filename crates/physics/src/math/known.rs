@@ -113,7 +113,175 @@ macro_rules! known_on_the_right {
 }
 known_on_the_right!(f64, Dual64);
 
-/// A component's kind over the scalar T: T itself, [`Zero`] or [`One`].
+/// A first-order infinitesimal e·ε alone, with no value: the kind of a component out
+/// of the plane in [`NearPlane`], where the body lies in its plane and only the
+/// tangent moves it out. A product of two is of second order, exactly zero to first
+/// order: it is kept as -0.0, which the sums it enters fold away (x + -0.0 is x).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Eps(pub f64);
+
+/// The second-order product of two [`Eps`].
+const SECOND_ORDER: Eps = Eps(-0.0);
+
+impl Add for Eps {
+    type Output = Eps;
+    #[inline]
+    fn add(self, o: Eps) -> Eps {
+        Eps(self.0 + o.0)
+    }
+}
+
+impl Sub for Eps {
+    type Output = Eps;
+    #[inline]
+    fn sub(self, o: Eps) -> Eps {
+        Eps(self.0 - o.0)
+    }
+}
+
+impl Mul for Eps {
+    type Output = Eps;
+    #[inline]
+    fn mul(self, _: Eps) -> Eps {
+        SECOND_ORDER
+    }
+}
+
+impl Neg for Eps {
+    type Output = Eps;
+    #[inline]
+    fn neg(self) -> Eps {
+        Eps(-self.0)
+    }
+}
+
+impl Add<Zero> for Eps {
+    type Output = Eps;
+    #[inline]
+    fn add(self, _: Zero) -> Eps {
+        self
+    }
+}
+
+impl Sub<Zero> for Eps {
+    type Output = Eps;
+    #[inline]
+    fn sub(self, _: Zero) -> Eps {
+        self
+    }
+}
+
+impl Mul<Zero> for Eps {
+    type Output = Zero;
+    #[inline]
+    fn mul(self, _: Zero) -> Zero {
+        Zero
+    }
+}
+
+impl Mul<One> for Eps {
+    type Output = Eps;
+    #[inline]
+    fn mul(self, _: One) -> Eps {
+        self
+    }
+}
+
+/// t3's third component is 1 to first order when t3 leaves the plane by an [`Eps`].
+impl Add<One> for Eps {
+    type Output = One;
+    #[inline]
+    fn add(self, _: One) -> One {
+        One
+    }
+}
+
+impl Sub<Eps> for One {
+    type Output = One;
+    #[inline]
+    fn sub(self, _: Eps) -> One {
+        One
+    }
+}
+
+/// A real scalar times e·ε: its value times e, and e·ε added to it.
+impl<T: Real> Mul<T> for Eps {
+    type Output = Eps;
+    #[inline]
+    fn mul(self, t: T) -> Eps {
+        Eps(self.0 * t.re())
+    }
+}
+
+impl<T: Real> Add<T> for Eps {
+    type Output = T;
+    #[inline]
+    fn add(self, t: T) -> T {
+        T::infinitesimal(self.0) + t
+    }
+}
+
+impl<T: Real> Sub<T> for Eps {
+    type Output = T;
+    #[inline]
+    fn sub(self, t: T) -> T {
+        T::infinitesimal(self.0) - t
+    }
+}
+
+impl Mul<Eps> for Dual64 {
+    type Output = Eps;
+    #[inline]
+    fn mul(self, e: Eps) -> Eps {
+        Eps(self.re * e.0)
+    }
+}
+
+impl Add<Eps> for Dual64 {
+    type Output = Dual64;
+    #[inline]
+    fn add(self, e: Eps) -> Dual64 {
+        Dual64::new(self.re, self.eps + e.0)
+    }
+}
+
+impl Sub<Eps> for Dual64 {
+    type Output = Dual64;
+    #[inline]
+    fn sub(self, e: Eps) -> Dual64 {
+        Dual64::new(self.re, self.eps - e.0)
+    }
+}
+
+/// f64 has no first-order part: a near-plane evaluation is never chosen over it
+/// ([`Real::HAS_FIRST_ORDER`]); these make its kinds complete. A constant (the kind
+/// C of [`NearPlane`]) plus a product of two [`Eps`], which is of second order, is
+/// the constant.
+impl Mul<Eps> for f64 {
+    type Output = Eps;
+    #[inline]
+    fn mul(self, e: Eps) -> Eps {
+        Eps(self * e.0)
+    }
+}
+
+impl Add<Eps> for f64 {
+    type Output = f64;
+    #[inline]
+    fn add(self, _: Eps) -> f64 {
+        self
+    }
+}
+
+impl Sub<Eps> for f64 {
+    type Output = f64;
+    #[inline]
+    fn sub(self, _: Eps) -> f64 {
+        self
+    }
+}
+
+/// A component's kind over the scalar T: T itself, [`Zero`], [`One`] or [`Eps`].
 pub trait Kind<T>: Copy + Debug {
     /// A stored component known to be of this kind (a known one is dropped).
     fn load(t: T) -> Self;
@@ -154,8 +322,21 @@ impl<T: Real> Kind<T> for One {
     }
 }
 
+impl<T: Real> Kind<T> for Eps {
+    /// The first-order part of a component whose value is zero.
+    #[inline]
+    fn load(t: T) -> Eps {
+        debug_assert!(t.re() == 0.0, "a near-plane component has no value");
+        Eps(t.first_order())
+    }
+    #[inline]
+    fn stored(self) -> T {
+        T::infinitesimal(self.0)
+    }
+}
+
 /// The kind of a component out of the plane: the scalar T in space, [`Zero`] in
-/// the plane.
+/// the plane, [`Eps`] near it.
 pub trait Off<T>:
     Kind<T>
     + Add<Output = Self>
@@ -176,6 +357,8 @@ pub trait Off<T>:
 impl<T: Real> Off<T> for T {}
 
 impl<T: Real> Off<T> for Zero {}
+
+impl<T: Real> Off<T> for Eps {}
 
 /// The kind of t3's third component: the scalar T in space, [`One`] in the plane.
 pub trait Unit<T>:
@@ -223,6 +406,17 @@ pub trait Plane<T: Real>: Copy + 'static {
     fn off(f: impl FnOnce() -> Vec3<T>) -> Vector<Self::O, Self::O, Self::O>;
 }
 
+/// Which kinds a body's kinematics and loads take, as decided at run time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Forms {
+    /// [`InPlane`].
+    InPlane,
+    /// [`NearPlane`].
+    NearPlane,
+    /// [`Space`].
+    Space,
+}
+
 /// The general forms: every component is a scalar.
 #[derive(Clone, Copy, Debug)]
 pub struct Space;
@@ -249,6 +443,38 @@ impl<T: Real> Plane<T> for Space {
     fn off(f: impl FnOnce() -> Vec3<T>) -> Vector<T, T, T> {
         let v = f();
         Vector::new(v.x, v.y, v.z)
+    }
+}
+
+/// A body in its (e1, e2) plane whose tangent leaves it: the value of every
+/// component out of the plane is zero, its first-order part is not ([`Eps`]); t3's
+/// third component is 1 to first order. The tangent of a seed that moves the body
+/// out of its plane at a state in it (a dense seed on a planar gait) takes the
+/// in-plane arithmetic for the values and one product per first-order term out of
+/// the plane, instead of dual numbers everywhere. Its out-of-plane rows of the
+/// Newton-Euler system are not decoupled: their first-order accelerations are the
+/// tangent out of the plane.
+#[derive(Clone, Copy, Debug)]
+pub struct NearPlane;
+
+impl<T: Real> Plane<T> for NearPlane {
+    type O = Eps;
+    type I = One;
+    type C = f64;
+    const DECOUPLED: bool = false;
+
+    #[inline]
+    fn constant(x: f64) -> f64 {
+        x
+    }
+    #[inline]
+    fn real(c: f64) -> T {
+        T::cst(c)
+    }
+    #[inline]
+    fn off(f: impl FnOnce() -> Vec3<T>) -> Vector<Eps, Eps, Eps> {
+        let v = f();
+        Vector::new(Eps::load(v.x), Eps::load(v.y), Eps::load(v.z))
     }
 }
 
