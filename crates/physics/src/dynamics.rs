@@ -16,8 +16,7 @@ use super::kinematics::{
 use super::loads;
 use super::math::known::{
     Axis, C, Cross, Dot, Flat, Forms, FrameRef, I, InPlane, Kind, NearPlane, Normal, O, Plane,
-    Scalar, Scalar3,
-    Space, Stores, Vector,
+    Scalar, Scalar3, Space, Stores, Vector,
 };
 use super::math::{Quat, Real, Vec3, solve_spd6};
 use super::params::{GaitLaw, Params};

@@ -98,7 +98,7 @@ struct Pending {
     derivative: State,
 }
 
-/// A [`Pending`] step as plain numbers, for a snapshot.
+/// The integrator's step past the swimmer's time, as plain numbers, for a snapshot.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StoredPending {
     pub step: StoredStep,
@@ -181,8 +181,10 @@ pub struct Swimmer {
     diagnostics: Diagnostics,
     /// dy/dt at (time, y) with the current inputs: the next step's first stage.
     derivative: State,
-    /// The integrator's step past `time`, while the inputs it was taken with hold.
-    pending: Option<Pending>,
+    /// The integrator's step past `time`, while the inputs it was taken with hold;
+    /// boxed, so that moving the swimmer's state around (every new state in Model
+    /// Exchange) does not copy its 3 kB.
+    pending: Option<Box<Pending>>,
     /// Whether the next advance ends its last step on its end time ([`Landing::Exact`])
     /// rather than past it: after a change of inputs, parameters or state, since an
     /// importer that changes them at one communication point usually changes them
@@ -406,10 +408,10 @@ impl Swimmer {
         match past_end {
             Some(step) => {
                 let y = step.state_at(t_end);
-                self.pending = Some(Pending {
+                self.pending = Some(Box::new(Pending {
                     step,
                     derivative: self.derivative,
-                });
+                }));
                 Ok(self.move_to(t_end, y))
             }
             None => Ok(latest),
@@ -573,7 +575,7 @@ impl Swimmer {
             integrator: self.integrator.clone(),
             tracker: self.tracker.clone(),
             unwrapped: self.unwrapped,
-            pending: self.pending.as_ref().map(Pending::stored),
+            pending: self.pending.as_ref().map(|p| p.stored()),
             land_exactly: self.land_exactly,
         }
     }
@@ -618,7 +620,7 @@ impl Swimmer {
         }
         let pending = match &snapshot.pending {
             Some(stored) => match Pending::from_stored(stored, snapshot.time) {
-                Some(p) => Some(p),
+                Some(p) => Some(Box::new(p)),
                 None => return incompatible("an unusable step past its time".into()),
             },
             None => None,

@@ -265,7 +265,10 @@ mod tests {
             let mut dy = [Dual64::from(0.0); state::LEN];
             dynamics.evaluate(&yd, &ud, &mut dy);
             assert!(dynamics.work.near_plane, "{name}: the near-plane forms");
-            assert!(dynamics.work.shape.is_near_planar(), "{name}: the shape too");
+            assert!(
+                dynamics.work.shape.is_near_planar(),
+                "{name}: the shape too"
+            );
             let (dy_g, e_g, read_g) = (dy_n, e_n, read_n);
             let (dy_n, e_n, read_n) = {
                 let mut dy = [Dual64::from(0.0); state::LEN];
