@@ -293,3 +293,33 @@ def test_fmi_sim_sets_the_array_input_from_its_element_columns(fmu3_path, md3, t
     assert np.array_equal(_as_float64_bits(sim["time"]), _as_float64_bits(ref["time"]))
     _assert_same_doubles(sim, ref, columns)
     assert abs(sim["head.heading"][-1]) > 0.5, "the curvatures turned the swimmer"
+
+
+@pytest.mark.parametrize("archive", ["fmi2", "fmi3"])
+def test_stepping_past_the_points_gives_fmpy_the_same_numbers_on_any_output_grid(
+        archive, fmu_path, fmu3_path):
+    """With solver.step_past_communication_points set through fmpy, the helix's outputs
+    at a time do not depend on fmpy's communication step (docs/model.md,
+    "Communication points"): 0.01 s and 0.25 s steps agree bit for bit wherever their
+    times are the same double; off, they differ (each point ends a step)."""
+    from fmpy import simulate_fmu
+
+    path = fmu_path if archive == "fmi2" else fmu3_path
+    helix = {"gait.pitch_amplitude": 0.08, "gait.pitch_phase": np.pi / 2}
+    outputs = ["head.x", "head.y", "head.z", "head.roll", "head.forward_speed"]
+
+    def run(step, past):
+        start = dict(helix, **{"solver.step_past_communication_points": past})
+        return simulate_fmu(path, stop_time=2.0, output_interval=step, output=outputs,
+                            start_values=start)
+
+    for past in (True, False):
+        fine, coarse = run(0.01, past), run(0.25, past)
+        common, i_fine, i_coarse = np.intersect1d(
+            _as_float64_bits(fine["time"]), _as_float64_bits(coarse["time"]),
+            return_indices=True)
+        assert len(common) >= 5, "times in common on both grids"
+        same = all(np.array_equal(_as_float64_bits(fine[n][i_fine][1:]),
+                                  _as_float64_bits(coarse[n][i_coarse][1:]))
+                   for n in outputs)
+        assert same == past, f"step past the points: {past}"
