@@ -404,7 +404,7 @@ impl Swimmer {
                     });
                     phase0 = step.y1[state::PHASE];
                 })?;
-        let latest = sys.latest.expect("an advance over a span takes a step");
+        let latest = sys.latest;
         match past_end {
             Some(step) => {
                 let y = step.state_at(t_end);
@@ -414,7 +414,9 @@ impl Swimmer {
                 }));
                 Ok(self.move_to(t_end, y))
             }
-            None => Ok(latest),
+            // An advance over a span evaluates at least once; should it not, the
+            // state is evaluated afresh rather than trusted.
+            None => Ok(latest.unwrap_or_else(|| self.evaluate_here())),
         }
     }
 
