@@ -313,6 +313,29 @@ macro_rules! param {
     };
 }
 
+/// A Boolean parameter row, fixed: 1 for true, 0 for false through the f64 of the access.
+macro_rules! switch {
+    ($name:literal, $vr:literal, $role:expr, $desc:literal, $p:ident => $field:expr) => {
+        Variable {
+            name: $name,
+            value_reference: $vr,
+            var_type: VarType::Boolean,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            start: None,
+            unit: None,
+            min: None,
+            max: None,
+            description: $desc,
+            access: Access::Parameter {
+                get: |$p: &Params| f64::from(u8::from($field)),
+                set: |$p: &mut Params, v: f64| $field = v != 0.0,
+                role: $role,
+            },
+        }
+    };
+}
+
 macro_rules! output {
     ($name:literal, $vr:literal, $ty:ident, $var:ident, $unit:expr, $desc:literal, $depends:expr, $o:ident => $field:expr) => {
         Variable {
@@ -345,26 +368,6 @@ fn set_law(p: &mut Params, v: f64) {
     // Range-checked by the caller against min/max (the laws' codes) before this runs, so the
     // fallback (keeping the law) is never taken.
     p.gait.law = GaitLaw::from_code(v as i32).unwrap_or(p.gait.law);
-}
-
-fn step_past(p: &Params) -> f64 {
-    if p.solver.step_past_communication_points {
-        1.0
-    } else {
-        0.0
-    }
-}
-
-fn set_step_past(p: &mut Params, v: f64) {
-    p.solver.step_past_communication_points = v != 0.0;
-}
-
-fn tail_force(p: &Params) -> f64 {
-    if p.hydro.tail_force { 1.0 } else { 0.0 }
-}
-
-fn set_tail_force(p: &mut Params, v: f64) {
-    p.hydro.tail_force = v != 0.0;
 }
 
 /// The parameters' rows, in table order.
@@ -410,23 +413,7 @@ static PARAMETERS: &[Variable] = &[
         },
     },
     param!("solver.cells", 25, Role::Model, Integer, Fixed, None, Some(8.0), Some(4000.0), "N: number of cells along the body", p => p.solver.cells),
-    Variable {
-        name: "hydro.tail_force",
-        value_reference: 26,
-        var_type: VarType::Boolean,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        start: None,
-        unit: None,
-        min: None,
-        max: None,
-        description: "Lighthill tail force F_rT on/off",
-        access: Access::Parameter {
-            get: tail_force,
-            set: set_tail_force,
-            role: Role::Model,
-        },
-    },
+    switch!("hydro.tail_force", 26, Role::Model, "Lighthill tail force F_rT on/off", p => p.hydro.tail_force),
     param!("fluid.gravity", 27, Role::Model, Real, Fixed, Some("m/s2"), Some(0.0), Some(100.0), "g: gravity is -g e3 (e3 up)", p => p.fluid.gravity),
     param!("body.ballast_offset", 28, Role::Model, Real, Fixed, Some("m"), Some(-1.0), Some(1.0), "delta: the sections' mass centres lie this far below the backbone (ballast; smaller than the half-height)", p => p.body.ballast_offset),
     param!("initial.z", 29, Role::InitialPosition(2), Real, Fixed, Some("m"), Some(-1e6), Some(1e6), "Initial nose height z (e3 up)", p => p.initial.z),
@@ -449,23 +436,7 @@ static PARAMETERS: &[Variable] = &[
             role: Role::Model,
         },
     },
-    Variable {
-        name: "solver.step_past_communication_points",
-        value_reference: 32,
-        var_type: VarType::Boolean,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        start: None,
-        unit: None,
-        min: None,
-        max: None,
-        description: "Between changes of inputs, the integrator's steps go past the communication points, whose states are interpolated: 10 ms steps cost about one long step, and the results do not depend on the communication step; false: every step ends on a communication point",
-        access: Access::Parameter {
-            get: step_past,
-            set: set_step_past,
-            role: Role::Integrator,
-        },
-    },
+    switch!("solver.step_past_communication_points", 32, Role::Integrator, "Between changes of inputs, the integrator's steps go past the communication points, whose states are interpolated: 10 ms steps cost about one long step, and the results do not depend on the communication step; false: every step ends on a communication point", p => p.solver.step_past_communication_points),
     param!("hydro.cf_scale", 40, Role::Model, Real, Fixed, Some("1"), Some(0.0), Some(100.0), "Multiplier of the friction law C_f (both regimes), fitted by eel calibrate", p => p.hydro.cf_scale),
 ];
 

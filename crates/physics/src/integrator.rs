@@ -480,14 +480,20 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_stored_step_is_the_same_step() {
+    /// The decay from y = 1 at t = 0 with its first stage, and an integrator at
+    /// rel_tol 1e-9 (max step 0.5 s).
+    fn decay_start() -> (Decay, Dopri5, f64, State, State) {
         let mut ode = Decay {
             poison_after: f64::INFINITY,
         };
-        let mut integ = Dopri5::new(1e-9, 1e-12, 0.5);
-        let (mut t, mut y, mut k1) = (0.0, [1.0; LEN], [0.0; LEN]);
+        let (t, y, mut k1) = (0.0, [1.0; LEN], [0.0; LEN]);
         ode.derivative(t, &y, &mut k1);
+        (ode, Dopri5::new(1e-9, 1e-12, 0.5), t, y, k1)
+    }
+
+    #[test]
+    fn a_stored_step_is_the_same_step() {
+        let (mut ode, mut integ, mut t, mut y, mut k1) = decay_start();
         let mut last = None;
         integ
             .advance(
@@ -512,15 +518,9 @@ mod tests {
 
     #[test]
     fn solves_linear_decay_to_tolerance_and_lands_exactly_on_the_end_time() {
-        let mut ode = Decay {
-            poison_after: f64::INFINITY,
-        };
-        let mut integ = Dopri5::new(1e-9, 1e-12, 0.5);
-        let (mut t, mut y) = (0.0, [1.0; LEN]);
+        let (mut ode, mut integ, mut t, mut y, mut k1) = decay_start();
         let end = 1.2345678;
         let mut worst_dense: f64 = 0.0;
-        let mut k1 = [0.0; LEN];
-        ode.derivative(t, &y, &mut k1);
         integ
             .advance(
                 &mut ode,
@@ -554,12 +554,7 @@ mod tests {
     #[test]
     fn landing_beyond_takes_the_steps_of_one_run_whatever_the_stops() {
         let run = |ends: &[f64], landing: Landing| {
-            let mut ode = Decay {
-                poison_after: f64::INFINITY,
-            };
-            let mut integ = Dopri5::new(1e-9, 1e-12, 0.5);
-            let (mut t, mut y, mut k1) = (0.0, [1.0; LEN], [0.0; LEN]);
-            ode.derivative(t, &y, &mut k1);
+            let (mut ode, mut integ, mut t, mut y, mut k1) = decay_start();
             let (mut steps, mut at_ends) = (Vec::new(), Vec::new());
             let mut last: Option<DenseStep<LEN>> = None;
             for &end in ends {

@@ -5,6 +5,9 @@
 //! every step ends on a communication point.
 use eel_physics::{GaitInputs, Outputs, Params, Swimmer};
 
+mod common;
+use common::numbers;
+
 fn helix() -> GaitInputs {
     GaitInputs {
         pitch_amplitude: 0.08,
@@ -19,23 +22,12 @@ fn params(step_past: bool) -> Params {
     p
 }
 
-/// Every number an `Outputs` holds, by field name (vectors flattened), as bits.
+/// Every number an `Outputs` holds, by field name, as bits.
 fn bits(o: &Outputs) -> Vec<(String, u64)> {
-    let serde_json::Value::Object(map) = serde_json::to_value(o).unwrap() else {
-        unreachable!("Outputs is a struct")
-    };
-    let mut out = Vec::new();
-    for (name, v) in map {
-        match v {
-            serde_json::Value::Array(items) => {
-                for (i, x) in items.iter().enumerate() {
-                    out.push((format!("{name}[{i}]"), x.as_f64().unwrap().to_bits()));
-                }
-            }
-            x => out.push((name, x.as_f64().unwrap().to_bits())),
-        }
-    }
-    out
+    numbers(o)
+        .into_iter()
+        .map(|(n, v)| (n, v.to_bits()))
+        .collect()
 }
 
 /// The swimmer after advancing to `end` in steps of `step`.

@@ -4,32 +4,16 @@
 use eel_physics::dynamics::state;
 use eel_physics::gait::{CONTROL_CURVATURE, ENVELOPE, N_FILTERS};
 use eel_physics::params::CONTROL_POINTS;
-use eel_physics::{GaitInputs, GaitLaw, ModelError, Outputs, Params, Swimmer};
+use eel_physics::{GaitInputs, GaitLaw, ModelError, Params, Swimmer};
 use std::f64::consts::TAU;
+
+mod common;
+use common::numbers;
 
 fn params(law: GaitLaw) -> Params {
     let mut p = Params::default();
     p.gait.law = law;
     p
-}
-
-/// Every number an `Outputs` holds, by field name (vectors flattened).
-fn numbers(o: &Outputs) -> Vec<(String, f64)> {
-    let serde_json::Value::Object(map) = serde_json::to_value(o).unwrap() else {
-        unreachable!("Outputs is a struct")
-    };
-    let mut out = Vec::new();
-    for (name, v) in map {
-        match v {
-            serde_json::Value::Array(items) => {
-                for (i, x) in items.iter().enumerate() {
-                    out.push((format!("{name}[{i}]"), x.as_f64().unwrap()));
-                }
-            }
-            x => out.push((name, x.as_f64().unwrap())),
-        }
-    }
-    out
 }
 
 /// Runs two swimmers through the same schedule of (time, inputs of each) and checks

@@ -134,6 +134,11 @@ mod tests {
         let mut dy = [T::zero(); state::LEN];
         let e = dynamics.evaluate(y, u, &mut dy);
         assert_eq!(dynamics.work.in_plane, in_plane, "the forms asked for");
+        (dy, e, read_after(dynamics, y))
+    }
+
+    /// Everything read from the workspace after an evaluation at y.
+    fn read_after<T: Real>(dynamics: &mut Dynamics<T>, y: &State<T>) -> Vec<Vec3<T>> {
         let swept_power = dynamics.internal_loads();
         let head = Dynamics::head_state(y);
         let (p, l) = dynamics.impulse(&head);
@@ -148,7 +153,26 @@ mod tests {
         read.extend(w.nodes.iter().flat_map(|p| [p.d, p.vel, p.acc_free]));
         read.extend(w.net_load.iter().chain(&w.spin_load));
         read.extend(w.internal_force.iter().chain(&w.internal_moment));
-        (dy, e, read)
+        read
+    }
+
+    type Evaluated = (State<Dual64>, Evaluation<Dual64>, Vec<Vec3<Dual64>>);
+
+    /// Two dual evaluations equal as numbers, values and first-order parts.
+    fn assert_same_parts(name: &str, a: &Evaluated, b: &Evaluated) {
+        for part in [|d: Dual64| d.re, |d: Dual64| d.eps] {
+            let numbers = |v: &[Dual64]| v.iter().map(|d| part(*d)).collect::<Vec<f64>>();
+            let vectors = |v: &[Vec3<Dual64>]| {
+                v.iter()
+                    .flat_map(|v| v.to_array())
+                    .map(part)
+                    .collect::<Vec<f64>>()
+            };
+            assert_same(name, &numbers(&a.0), &numbers(&b.0));
+            let (ea, eb) = (evaluation_numbers(&a.1), evaluation_numbers(&b.1));
+            assert_same(name, &numbers(&ea), &numbers(&eb));
+            assert_same(name, &vectors(&a.2), &vectors(&b.2));
+        }
     }
 
     fn evaluation_numbers<T: Real>(e: &Evaluation<T>) -> Vec<T> {
@@ -225,21 +249,9 @@ mod tests {
                 std::array::from_fn(|k| Dual64::new(u[k], if k == AMPLITUDE { 0.7 } else { 0.0 }));
             let mut dynamics = Dynamics::<Dual64>::new(&params);
             let yd = seeded(false);
-            let (dy_p, e_p, read_p) = evaluate(&mut dynamics, true, &yd, &ud);
-            let (dy_g, e_g, read_g) = evaluate(&mut dynamics, false, &yd, &ud);
-            for part in [|d: Dual64| d.re, |d: Dual64| d.eps] {
-                let numbers = |v: &[Dual64]| v.iter().map(|d| part(*d)).collect::<Vec<f64>>();
-                let vectors = |v: &[Vec3<Dual64>]| {
-                    v.iter()
-                        .flat_map(|v| v.to_array())
-                        .map(part)
-                        .collect::<Vec<f64>>()
-                };
-                assert_same(name, &numbers(&dy_p), &numbers(&dy_g));
-                let (ep, eg) = (evaluation_numbers(&e_p), evaluation_numbers(&e_g));
-                assert_same(name, &numbers(&ep), &numbers(&eg));
-                assert_same(name, &vectors(&read_p), &vectors(&read_g));
-            }
+            let in_plane = evaluate(&mut dynamics, true, &yd, &ud);
+            let general = evaluate(&mut dynamics, false, &yd, &ud);
+            assert_same_parts(name, &in_plane, &general);
             dynamics.in_plane_forms = true;
             let mut dy = [Dual64::from(0.0); state::LEN];
             dynamics.evaluate(&seeded(true), &ud, &mut dy);
@@ -259,49 +271,18 @@ mod tests {
             let ud: [Dual64; N_FILTERS] =
                 std::array::from_fn(|k| Dual64::new(u[k], 0.2 - 0.02 * k as f64));
             let mut dynamics = Dynamics::<Dual64>::new(&params);
-            let (dy_n, e_n, read_n) = evaluate(&mut dynamics, false, &yd, &ud);
+            let general = evaluate(&mut dynamics, false, &yd, &ud);
             assert!(!dynamics.work.near_plane, "{name}: general forms asked for");
             dynamics.in_plane_forms = true;
             let mut dy = [Dual64::from(0.0); state::LEN];
-            dynamics.evaluate(&yd, &ud, &mut dy);
+            let e = dynamics.evaluate(&yd, &ud, &mut dy);
             assert!(dynamics.work.near_plane, "{name}: the near-plane forms");
             assert!(
                 dynamics.work.shape.is_near_planar(),
                 "{name}: the shape too"
             );
-            let (dy_g, e_g, read_g) = (dy_n, e_n, read_n);
-            let (dy_n, e_n, read_n) = {
-                let mut dy = [Dual64::from(0.0); state::LEN];
-                let e = dynamics.evaluate(&yd, &ud, &mut dy);
-                let swept_power = dynamics.internal_loads();
-                let head = Dynamics::head_state(&yd);
-                let (p, l) = dynamics.impulse(&head);
-                let kinetic = dynamics.kinetic_energy();
-                let mut read = vec![p, l, dynamics.centre_of_mass_offset(&head)];
-                read.push(Vec3::new(kinetic, swept_power, Dual64::from(0.0)));
-                let w = &dynamics.work;
-                for k in &w.cells {
-                    read.extend([k.point.d, k.point.vel, k.point.acc_free, k.v, k.spin, k.w]);
-                    read.push(k.spin_acc_free);
-                }
-                read.extend(w.nodes.iter().flat_map(|p| [p.d, p.vel, p.acc_free]));
-                read.extend(w.net_load.iter().chain(&w.spin_load));
-                read.extend(w.internal_force.iter().chain(&w.internal_moment));
-                (dy, e, read)
-            };
-            for part in [|d: Dual64| d.re, |d: Dual64| d.eps] {
-                let numbers = |v: &[Dual64]| v.iter().map(|d| part(*d)).collect::<Vec<f64>>();
-                let vectors = |v: &[Vec3<Dual64>]| {
-                    v.iter()
-                        .flat_map(|v| v.to_array())
-                        .map(part)
-                        .collect::<Vec<f64>>()
-                };
-                assert_same(name, &numbers(&dy_n), &numbers(&dy_g));
-                let (en, eg) = (evaluation_numbers(&e_n), evaluation_numbers(&e_g));
-                assert_same(name, &numbers(&en), &numbers(&eg));
-                assert_same(name, &vectors(&read_n), &vectors(&read_g));
-            }
+            let near_plane = (dy, e, read_after(&mut dynamics, &yd));
+            assert_same_parts(name, &near_plane, &general);
         }
     }
 
