@@ -83,25 +83,10 @@ pub struct Workspace<T: Real = f64> {
     pub internal_moment: Vec<Vec3<T>>,
     /// F_rT of the last evaluation, head-frame components, N: the sweep's start.
     tail_force: Vec3<T>,
-    /// The kinematics above are of a body that stays in its plane (`in_plane`):
-    /// every w along e3.
-    in_plane: bool,
-    /// The kinematics above are the tangent of a body in its plane out of it
-    /// ([`NearPlane`]): every value out of the plane is zero.
-    near_plane: bool,
-}
-
-impl<T: Real> Workspace<T> {
-    /// The kinds of the kinematics in the workspace.
-    fn forms(&self) -> Forms {
-        if self.in_plane {
-            Forms::InPlane
-        } else if self.near_plane {
-            Forms::NearPlane
-        } else {
-            Forms::Space
-        }
-    }
+    /// The kinds of the kinematics above: of a body that stays in its plane
+    /// (`in_plane`: every w along e3), of the tangent of such a body out of it
+    /// ([`NearPlane`]: every value out of the plane is zero), or general.
+    forms: Forms,
 }
 
 impl<T: Real> Workspace<T> {
@@ -117,8 +102,7 @@ impl<T: Real> Workspace<T> {
             internal_force: vec![z; n + 1],
             internal_moment: vec![z; n + 1],
             tail_force: z,
-            in_plane: false,
-            near_plane: false,
+            forms: Forms::Space,
         }
     }
 }
@@ -506,12 +490,11 @@ impl<T: Real> Dynamics<T> {
     fn body_kinematics(&mut self, y: &State<T>) -> HeadState<T> {
         let head = Self::head_state(y);
         let water = Self::water(&head, y);
-        let planar = self.stays_in_plane(head.v0_head, head.w0_head, &water);
-        let near = !planar && self.stays_near_plane(head.v0_head, head.w0_head, &water);
+        let forms = self.forms_for(head.v0_head, head.w0_head, &water);
         let w = &mut self.work;
-        (w.in_plane, w.near_plane) = (planar, near);
+        w.forms = forms;
         body_kinematics(
-            w.forms(),
+            forms,
             &head,
             &w.shape,
             water.current,
@@ -573,7 +556,7 @@ impl<T: Real> Dynamics<T> {
         let head = *head;
         let water = Self::water(&head, y);
         // Decided with the kinematics, which this evaluation's loads read.
-        let forms = self.work.forms();
+        let forms = self.work.forms;
         let tail = self.tail_load(&water);
         let nose = self.nose(&head, &water);
         let system = match forms {
@@ -639,7 +622,7 @@ impl<T: Real> Dynamics<T> {
     /// right-hand side leaves the sweep to them.
     pub fn internal_loads(&mut self) -> T {
         let w = &mut self.work;
-        let (sweep, power): (loads::Sweep<T>, loads::Power<T>) = match w.forms() {
+        let (sweep, power): (loads::Sweep<T>, loads::Power<T>) = match w.forms {
             Forms::InPlane => (
                 loads::sweep_from_tail::<T, InPlane>,
                 loads::actuation_power::<T, InPlane>,
@@ -972,7 +955,7 @@ impl<T: Real> Dynamics<T> {
 
     /// KE = (1/2) integral (mu |r'|^2 + w . R J R^T w), J, from the last kinematics.
     pub fn kinetic_energy(&self) -> T {
-        match self.work.forms() {
+        match self.work.forms {
             Forms::InPlane => self.kinetic_energy_in::<InPlane>(),
             Forms::NearPlane => self.kinetic_energy_in::<NearPlane>(),
             Forms::Space => self.kinetic_energy_in::<Space>(),

@@ -12,6 +12,7 @@
 //! identity in their place, and the Cholesky factors of the in-plane rows are the
 //! same numbers either way. The tests below compare the two instantiations (as
 //! numbers: up to the sign of an exact zero) over f64 and dual numbers.
+use super::super::math::known::Forms;
 use super::super::math::{Real, Vec3};
 use super::{Dynamics, Water};
 
@@ -22,26 +23,37 @@ impl<T: Real> Dynamics<T> {
     /// unless g = 0 or every section is neutral with the head upright (or upside
     /// down), where the ballast's couple t3 x up vanishes too.
     pub(super) fn stays_in_plane(&self, v0: Vec3<T>, w0: Vec3<T>, water: &Water<T>) -> bool {
-        self.in_plane_forms
-            && self.work.shape.is_planar()
-            && v0.z.is_zero()
-            && w0.x.is_zero()
-            && w0.y.is_zero()
-            && water.current.z.is_zero()
-            && water.current_rate.z.is_zero()
-            && (self.gravity == 0.0
-                || (self.neutral && water.up.x.is_zero() && water.up.y.is_zero()))
+        self.work.shape.is_planar() && self.nothing_leaves_plane(v0, w0, water, T::is_zero)
     }
 
-    /// Whether this evaluation may take the near-plane forms ([`NearPlane`]): the
-    /// conditions of [`Self::stays_in_plane`] on the values alone, with a scalar
-    /// that has a first-order part (the tangent of a planar state out of its plane).
-    pub(super) fn stays_near_plane(&self, v0: Vec3<T>, w0: Vec3<T>, water: &Water<T>) -> bool {
+    /// The forms this evaluation takes: in the plane ([`Self::stays_in_plane`]); near
+    /// it ([`NearPlane`](crate::math::known::NearPlane)), the same conditions on the
+    /// values alone with a scalar that has a first-order part (the tangent of a
+    /// planar state out of its plane); or the general ones.
+    pub(super) fn forms_for(&self, v0: Vec3<T>, w0: Vec3<T>, water: &Water<T>) -> Forms {
         let shape = &self.work.shape;
-        let none = |x: T| x.re() == 0.0;
-        T::HAS_FIRST_ORDER
-            && self.in_plane_forms
+        if self.stays_in_plane(v0, w0, water) {
+            Forms::InPlane
+        } else if T::HAS_FIRST_ORDER
             && (shape.is_planar() || shape.is_near_planar())
+            && self.nothing_leaves_plane(v0, w0, water, |x| x.re() == 0.0)
+        {
+            Forms::NearPlane
+        } else {
+            Forms::Space
+        }
+    }
+
+    /// Nothing moves or pushes the body out of its plane, each out-of-plane
+    /// component being zero by `none`.
+    fn nothing_leaves_plane(
+        &self,
+        v0: Vec3<T>,
+        w0: Vec3<T>,
+        water: &Water<T>,
+        none: impl Fn(T) -> bool,
+    ) -> bool {
+        self.in_plane_forms
             && none(v0.z)
             && none(w0.x)
             && none(w0.y)
@@ -57,6 +69,7 @@ mod tests {
 
     use super::super::{Dynamics, Evaluation, State, state};
     use crate::gait::{AMPLITUDE, CURRENT, N_FILTERS};
+    use crate::math::known::Forms;
     use crate::math::{Quat, Real, Vec3};
     use crate::params::{GaitInputs, Params};
     use crate::swimmer::Swimmer;
@@ -133,7 +146,11 @@ mod tests {
         dynamics.in_plane_forms = in_plane;
         let mut dy = [T::zero(); state::LEN];
         let e = dynamics.evaluate(y, u, &mut dy);
-        assert_eq!(dynamics.work.in_plane, in_plane, "the forms asked for");
+        assert_eq!(
+            dynamics.work.forms == Forms::InPlane,
+            in_plane,
+            "the forms asked for"
+        );
         (dy, e, read_after(dynamics, y))
     }
 
@@ -255,7 +272,7 @@ mod tests {
             dynamics.in_plane_forms = true;
             let mut dy = [Dual64::from(0.0); state::LEN];
             dynamics.evaluate(&seeded(true), &ud, &mut dy);
-            assert!(!dynamics.work.in_plane, "{name}: V0_z seeded");
+            assert_ne!(dynamics.work.forms, Forms::InPlane, "{name}: V0_z seeded");
         }
     }
 
@@ -272,11 +289,19 @@ mod tests {
                 std::array::from_fn(|k| Dual64::new(u[k], 0.2 - 0.02 * k as f64));
             let mut dynamics = Dynamics::<Dual64>::new(&params);
             let general = evaluate(&mut dynamics, false, &yd, &ud);
-            assert!(!dynamics.work.near_plane, "{name}: general forms asked for");
+            assert_eq!(
+                dynamics.work.forms,
+                Forms::Space,
+                "{name}: general forms asked for"
+            );
             dynamics.in_plane_forms = true;
             let mut dy = [Dual64::from(0.0); state::LEN];
             let e = dynamics.evaluate(&yd, &ud, &mut dy);
-            assert!(dynamics.work.near_plane, "{name}: the near-plane forms");
+            assert_eq!(
+                dynamics.work.forms,
+                Forms::NearPlane,
+                "{name}: the near-plane forms"
+            );
             assert!(
                 dynamics.work.shape.is_near_planar(),
                 "{name}: the shape too"
@@ -290,7 +315,7 @@ mod tests {
     fn stays_in_plane(params: &Params, y: &State, u: &[f64; N_FILTERS]) -> bool {
         let mut dynamics = Dynamics::<f64>::new(params);
         dynamics.evaluate(y, u, &mut [0.0; state::LEN]);
-        dynamics.work.in_plane
+        dynamics.work.forms == Forms::InPlane
     }
 
     /// Each way out of the plane, one at a time, from a planar state (head-frame
