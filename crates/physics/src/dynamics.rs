@@ -18,15 +18,24 @@ use super::math::known::{
     Axis, C, Cross, Dot, Flat, Forms, FrameRef, I, InPlane, Kind, NearPlane, Normal, O, Plane,
     Scalar, Scalar3, Space, Stores, Vector,
 };
+use super::math::lanes::Group;
 use super::math::{Quat, Real, Vec3, solve_spd6};
 use super::params::{GaitLaw, Params};
 
+mod cells;
 mod in_plane;
+
+use cells::{Cells, Sums, assemble_cells, complete_cells};
 
 /// Layout of the state vector, declared in [`crate::layout`].
 pub use super::layout::state;
 
 pub type State<T = f64> = [T; state::LEN];
+
+/// The cells' values of the loops over the loads, in groups ([`Real::Lanes`]).
+type Lanes<T> = <T as Real>::Lanes;
+/// A cell constant of those loops.
+type Coef<T> = <Lanes<T> as Real>::Coef;
 
 /// Everything one evaluation yields besides the state derivative.
 #[derive(Clone, Copy, Debug)]
@@ -70,10 +79,13 @@ impl<T: Real> Default for Evaluation<T> {
 #[derive(Clone, Debug)]
 pub struct Workspace<T: Real = f64> {
     pub shape: Shape<T>,
-    pub cells: Vec<CellKinematics<T>>,
+    /// The segments' kinematics in the groups of the loops over the loads
+    /// ([`Real::Lanes`]); [`Self::cell`] reads one segment's.
+    pub cells: Vec<CellKinematics<Lanes<T>>>,
     pub nodes: Vec<PointKinematics<T>>,
-    /// Each segment's loads, from the assembly to the net loads.
-    loads: Vec<CellLoads<T>>,
+    /// Each group of segments' loads ([`Real::Lanes`]), from the assembly to the net
+    /// loads.
+    loads: Vec<CellLoads<Lanes<T>>>,
     /// mu r'' - f and d(R J R^T w)/dt - c per cell, N/m and N m/m.
     net_load: Vec<Vec3<T>>,
     spin_load: Vec<Vec3<T>>,
@@ -90,13 +102,19 @@ pub struct Workspace<T: Real = f64> {
 }
 
 impl<T: Real> Workspace<T> {
+    /// Segment i's kinematics.
+    pub fn cell(&self, i: usize) -> CellKinematics<T> {
+        let lanes = <Lanes<T>>::LANES;
+        self.cells[i / lanes].lane(i % lanes)
+    }
+
     pub fn with_cells(n: usize) -> Self {
         let z = Vec3::zero();
         Workspace {
             shape: Shape::with_cells(n),
-            cells: vec![CellKinematics::default(); n],
+            cells: vec![CellKinematics::default(); n.div_ceil(<Lanes<T>>::LANES)],
             nodes: vec![PointKinematics::default(); n + 1],
-            loads: vec![CellLoads::default(); n],
+            loads: vec![CellLoads::default(); n.div_ceil(<Lanes<T>>::LANES)],
             net_load: vec![z; n],
             spin_load: vec![z; n],
             internal_force: vec![z; n + 1],
@@ -133,24 +151,31 @@ impl<T: Real> Default for CellLoads<T> {
     }
 }
 
-/// A segment's constants in the balance (docs/model.md §3-D 2, 6), gathered once
-/// from [`Geometry`] so that the loops over the cells read one record per cell.
+/// A segment's constants in the balance (docs/model.md §3-D 2, 5, 6), gathered once
+/// from [`Geometry`] so that the loops over the cells read one record per cell, or
+/// per group of cells ([`Group`]): `K` is the kind of a cell constant of the loop's
+/// scalar ([`Real::Coef`]).
 #[derive(Clone, Copy, Debug)]
-struct Section {
+struct Section<K> {
     /// mu, kg/m.
-    mu: f64,
+    mu: K,
     /// m_a2, m_a3, kg/m, and I_a, kg m.
-    ma2: f64,
-    ma3: f64,
-    ia: f64,
+    ma2: K,
+    ma3: K,
+    ia: K,
     /// J, kg m.
-    j: [f64; 3],
+    j: [K; 3],
     /// rho pi a b, kg/m.
-    displaced: f64,
+    displaced: K,
+    /// -(1/2) rho C_d2 times the section's height and width (the cross-flow drag of
+    /// docs/model.md §3-D 5 along t2 and t3), kg/m^2.
+    drag_y: K,
+    drag_z: K,
 }
 
-impl Section {
-    fn all(g: &Geometry) -> Vec<Section> {
+impl Section<f64> {
+    fn all(g: &Geometry, r: &Resistance) -> Vec<Section<f64>> {
+        let drag = -0.5 * r.rho * r.cd2;
         (0..g.cells)
             .map(|i| Section {
                 mu: g.mu[i],
@@ -159,6 +184,39 @@ impl Section {
                 ia: g.ia[i],
                 j: g.j[i],
                 displaced: g.displaced[i],
+                drag_y: drag * g.height[i],
+                drag_z: drag * g.width[i],
+            })
+            .collect()
+    }
+
+    /// The sections in groups of `L::LANES` cells, the last padded with empty
+    /// sections (every constant zero: no load, no mass).
+    fn grouped<T: Real, L: Group<T>>(cells: &[Section<f64>]) -> Vec<Section<L::Coef>> {
+        let empty = Section {
+            mu: 0.0,
+            ma2: 0.0,
+            ma3: 0.0,
+            ia: 0.0,
+            j: [0.0; 3],
+            displaced: 0.0,
+            drag_y: 0.0,
+            drag_z: 0.0,
+        };
+        (0..cells.len().div_ceil(L::LANES))
+            .map(|g| {
+                let at = |l: usize| cells.get(g * L::LANES + l).unwrap_or(&empty);
+                let lanes = |f: fn(&Section<f64>) -> f64| L::gather_coef(|l| f(at(l)));
+                Section {
+                    mu: lanes(|c| c.mu),
+                    ma2: lanes(|c| c.ma2),
+                    ma3: lanes(|c| c.ma3),
+                    ia: lanes(|c| c.ia),
+                    j: [lanes(|c| c.j[0]), lanes(|c| c.j[1]), lanes(|c| c.j[2])],
+                    displaced: lanes(|c| c.displaced),
+                    drag_y: lanes(|c| c.drag_y),
+                    drag_z: lanes(|c| c.drag_z),
+                }
             })
             .collect()
     }
@@ -171,8 +229,9 @@ pub struct Dynamics<T: Real = f64> {
     pub resistance: Resistance,
     /// The friction law resolved over the cells (fixed parameters only).
     friction: Friction,
-    /// The constants of every segment, from `geom`.
-    sections: Vec<Section>,
+    /// The constants of every segment, from `geom`, in the groups of the loops
+    /// over the loads.
+    sections: Vec<Section<Coef<T>>>,
     pub law: GaitLaw,
     pub time_constant: f64,
     /// g, m/s^2.
@@ -186,6 +245,14 @@ pub struct Dynamics<T: Real = f64> {
     /// in the test that compares them with the general ones).
     in_plane_forms: bool,
     pub work: Workspace<T>,
+}
+
+/// The weight's constants of the body loads.
+struct BodyLoads {
+    /// g, m/s^2.
+    weight: f64,
+    /// delta, m.
+    ballast_offset: f64,
 }
 
 /// What the water does at the head's instant, in head-frame components.
@@ -265,11 +332,11 @@ impl<P> Tensors<P> {
     /// entry (in either order, the same sums).
     #[inline]
     fn mass<T: Scalar3<O<T, P>, I<T, P>, C<T, P>>>(
-        mu: f64,
+        mu: T::Coef,
         t2: Flat<T, P>,
-        ma2: f64,
+        ma2: T::Coef,
         t3: Axis<T, P>,
-        ma3: f64,
+        ma3: T::Coef,
     ) -> Tensor<T, P>
     where
         P: Plane<T>,
@@ -291,11 +358,11 @@ impl<P> Tensors<P> {
     #[inline]
     fn inertia<T: Scalar3<O<T, P>, I<T, P>, C<T, P>>>(
         t1: Flat<T, P>,
-        k1: f64,
+        k1: T::Coef,
         t2: Flat<T, P>,
-        k2: f64,
+        k2: T::Coef,
         t3: Axis<T, P>,
-        k3: f64,
+        k3: T::Coef,
     ) -> Tensor<T, P>
     where
         P: Plane<T>,
@@ -394,7 +461,7 @@ fn hat_sandwich<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
 #[inline]
 fn inertia_times<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
     frame: &FrameRef<'_, T, P>,
-    j: [f64; 3],
+    j: [T::Coef; 3],
     v: Normal<T, P>,
 ) -> Normal<T, P> {
     let s = frame.tr_mul_vec(v);
@@ -410,13 +477,13 @@ impl<T: Real> Dynamics<T> {
             params.solver.cells,
         );
         let resistance = Resistance::new(&params.fluid, &params.hydro);
-        let sections = Section::all(&geom);
+        let sections = Section::all(&geom, &resistance);
         Dynamics {
             neutral: sections.iter().all(|c| c.displaced - c.mu == 0.0),
             in_plane_forms: true,
             work: Workspace::with_cells(geom.cells),
             friction: Friction::new(&resistance, &geom),
-            sections,
+            sections: Section::grouped::<T, T::Lanes>(&sections),
             resistance,
             law: params.gait.law,
             time_constant: params.gait.time_constant,
@@ -639,7 +706,6 @@ impl<T: Real> Dynamics<T> {
         sweep(
             &self.geom,
             &w.nodes,
-            &w.cells,
             &w.net_load,
             &w.spin_load,
             w.tail_force,
@@ -692,7 +758,7 @@ impl<T: Real> Dynamics<T> {
     /// Jeff = J + I_a e1 e1^T, plus M_a1 t1(0) t1(0)^T at the nose.
     /// In the plane ([`InPlane`]) the same sums over the plane's known zeros; its
     /// out-of-plane rows are decoupled ([`Plane::DECOUPLED`]) and take an identity.
-    fn assemble<P: Plane<T>>(
+    fn assemble<P: Plane<T> + Plane<Lanes<T>>>(
         &mut self,
         water: &Water<T>,
         nose: &Nose<T>,
@@ -700,92 +766,20 @@ impl<T: Real> Dynamics<T> {
     ) -> System<T>
     where
         T: Scalar3<O<T, P>, I<T, P>, C<T, P>>,
+        Lanes<T>: Scalar3<O<Lanes<T>, P>, I<Lanes<T>, P>, C<Lanes<T>, P>>,
     {
-        let g = &self.geom;
-        let weight = self.gravity;
-        let (zero, zero_off) = (T::zero(), <O<T, P>>::load(T::zero()));
-        let zero_c = P::constant(0.0);
-        let mut lin = Sym3 {
-            xx: zero,
-            yx: zero,
-            yy: zero,
-            zx: zero_off,
-            zy: zero_off,
-            zz: zero_c,
-        };
-        let mut ang = Sym3 {
-            xx: zero,
-            yx: zero,
-            yy: zero,
-            zx: zero_off,
-            zy: zero_off,
-            zz: zero,
-        };
-        let (flat_zero, normal_zero) = (
-            Flat::<T, P>::load(Vec3::zero()),
-            Normal::<T, P>::load(Vec3::zero()),
-        );
-        let mut cross_block = (normal_zero, normal_zero, flat_zero);
-        let (mut b_lin, mut b_ang) = (flat_zero, normal_zero);
-        let current_rate = Flat::<T, P>::load(water.current_rate);
         let w = &mut self.work;
-        let cells = w.cells.iter().zip(&self.sections).zip(&mut w.loads);
-        for (i, ((k, c), out)) in cells.enumerate() {
-            let (mu, ma2, ma3, ia, j) = (c.mu, c.ma2, c.ma3, c.ia, c.j);
-            let r = FrameRef::<T, P>::new(&k.frame);
-            let (v, spin) = (Flat::<T, P>::load(k.v), Normal::<T, P>::load(k.spin));
-            let section_current_rate = if water.steady {
-                None
-            } else {
-                Some(r.tr_mul_vec(current_rate))
-            };
-            let reactive =
-                fluid::reactive_loads::<T, P>(ma2, ma3, ia, v, spin, section_current_rate);
-            let viscous = self
-                .resistance
-                .cell_viscous_force(&self.friction, g, i, k.v);
-            let local = r.mul_vec(reactive.force + Flat::<T, P>::load(viscous));
-            // The Froude-Krylov force of an accelerating current (docs/model.md §3-D 5).
-            let fluid_force = if water.steady {
-                local
-            } else {
-                local + current_rate * c.displaced
-            };
-            let fluid_couple = r.mul_vec(reactive.couple);
-            let body_force = P::off(|| water.up * ((c.displaced - mu) * weight));
-            let body_couple =
-                P::off(|| k.frame.c[2].cross(water.up) * (mu * weight * self.ballast_offset));
-            // J w from the section components of w.
-            let jw = r.mul_vec(Vector::new(spin.x * j[0], spin.y * j[1], spin.z * j[2]));
-
-            *out = CellLoads {
-                fluid_force: fluid_force.store(),
-                fluid_couple: fluid_couple.store(),
-                body_force: body_force.store(),
-                body_couple: body_couple.store(),
-                spin_momentum: jw.store(),
-            };
-
-            let (t1, t2, t3) = (r.t1(), r.t2(), r.t3());
-            let mc = Tensors::<P>::mass(mu, t2, ma2, t3, ma3);
-            let jeff = Tensors::<P>::inertia(t1, j[0] + ia, t2, j[1], t3, j[2]);
-            let d = Flat::<T, P>::load(k.point.d);
-            let load = fluid_force + body_force
-                - Tensors::<P>::mul_flat(&mc, Flat::<T, P>::load(k.point.acc_free));
-            b_lin = b_lin + load;
-            b_ang = b_ang + d.cross(load) + fluid_couple + body_couple
-                - Tensors::<P>::mul_normal(&jeff, Normal::<T, P>::load(k.spin_acc_free))
-                - Normal::<T, P>::load(k.w).cross(jw);
-            let p = Tensors::<P>::rows_cross(&mc, d);
-            cross_block = (
-                cross_block.0 + p.0,
-                cross_block.1 + p.1,
-                cross_block.2 + p.2,
-            );
-            lin = lin + mc;
-            ang = ang + jeff + hat_sandwich::<T, P>(p, d);
-        }
-        self.finish_system::<P>(lin, cross_block, ang, b_lin, b_ang, nose, tail)
+        let cells = Cells {
+            kinematics: &w.cells,
+            sections: &self.sections,
+            friction: &self.friction,
+        };
+        let body = BodyLoads {
+            weight: self.gravity,
+            ballast_offset: self.ballast_offset,
+        };
+        let sums = assemble_cells::<T, Lanes<T>, P>(&cells, water, &body, &mut w.loads);
+        self.finish_system::<P>(sums, nose, tail)
     }
 
     /// [`Self::assemble`] in the plane, out of line: inlined into
@@ -799,20 +793,23 @@ impl<T: Real> Dynamics<T> {
 
     /// The 6x6 system from its blocks (sums over the segments, before the factor h),
     /// with the nose's point mass and loads and the tail force.
-    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
-    fn finish_system<P: Plane<T>>(
-        &self,
-        lin: Tensor<T, P>,
-        cross_block: (Normal<T, P>, Normal<T, P>, Flat<T, P>),
-        ang: Sym3<T, O<T, P>, T>,
-        b_lin: Flat<T, P>,
-        b_ang: Normal<T, P>,
-        nose: &Nose<T>,
-        tail: Vec3<T>,
-    ) -> System<T>
+    fn finish_system<P: Plane<T>>(&self, sums: Sums<T>, nose: &Nose<T>, tail: Vec3<T>) -> System<T>
     where
         T: Scalar3<O<T, P>, I<T, P>, C<T, P>>,
     {
+        let off = <O<T, P>>::load;
+        let (lin, ang) = (sums.lin, sums.ang);
+        let (lin_zx, lin_zy, ang_zx, ang_zy) = (off(lin.zx), off(lin.zy), off(ang.zx), off(ang.zy));
+        let [p0, p1, p2] = sums.cross_block;
+        let (p0, p1, p2) = (
+            Normal::<T, P>::load(p0),
+            Normal::<T, P>::load(p1),
+            Flat::<T, P>::load(p2),
+        );
+        let (b_lin, b_ang) = (
+            Flat::<T, P>::load(sums.b_lin),
+            Normal::<T, P>::load(sums.b_ang),
+        );
         let h = self.geom.h;
         let mut sys = System::zero();
         let m = &mut sys.m;
@@ -828,18 +825,17 @@ impl<T: Real> Dynamics<T> {
         m[0][0] = lin.xx * h;
         m[1][0] = lin.yx * h;
         m[1][1] = lin.yy * h;
-        m[2][0] = (lin.zx * h).stored();
-        m[2][1] = (lin.zy * h).stored();
-        m[2][2] = block(P::real(lin.zz * h), true);
+        m[2][0] = (lin_zx * h).stored();
+        m[2][1] = (lin_zy * h).stored();
+        m[2][2] = block(lin.zz * h, true);
         m[3][3] = block(ang.xx * h, true);
         m[4][3] = block(ang.yx * h, false);
         m[4][4] = block(ang.yy * h, true);
-        m[5][3] = (ang.zx * h).stored();
-        m[5][4] = (ang.zy * h).stored();
+        m[5][3] = (ang_zx * h).stored();
+        m[5][4] = (ang_zy * h).stored();
         m[5][5] = ang.zz * h;
         // M_{alpha, A} = hat(d) Mc = -(Mc hat(d))^T: row 3 + i is minus component i
         // of the rows.
-        let (p0, p1, p2) = cross_block;
         m[3][0] = (-(p0.x * h)).stored();
         m[4][0] = (-(p0.y * h)).stored();
         m[5][0] = -(p0.z * h);
@@ -878,52 +874,27 @@ impl<T: Real> Dynamics<T> {
     /// relative to the water (without the point loads, added by the caller), P_g,
     /// and dKE/dt. In the plane ([`InPlane`]) the weight's loads are known zeros
     /// (`in_plane`: no net weight), so P_g is zero.
-    fn complete_loads<P: Plane<T>>(
+    fn complete_loads<P: Plane<T> + Plane<Lanes<T>>>(
         &mut self,
         acc: Vec3<T>,
         ang_acc: Vec3<T>,
         water: &Water<T>,
     ) -> [T; 3]
     where
-        T: Scalar<O<T, P>, I<T, P>>,
+        Lanes<T>: Scalar<O<Lanes<T>, P>, I<Lanes<T>, P>>,
     {
         let w = &mut self.work;
-        let (acc, ang_acc) = (Flat::<T, P>::load(acc), Normal::<T, P>::load(ang_acc));
-        let current = Flat::<T, P>::load(water.current);
-        let (mut fluid, mut gravity, mut kinetic) =
-            (T::zero(), <O<T, P>>::load(T::zero()), T::zero());
-        let cells = w
-            .cells
-            .iter()
-            .zip(&self.sections)
-            .zip(&w.loads)
-            .zip(w.net_load.iter_mut().zip(&mut w.spin_load));
-        for (((k, c), l), (net_load, spin_load)) in cells {
-            let r = FrameRef::<T, P>::new(&k.frame);
-            let (d, free) = (
-                Flat::<T, P>::load(k.point.d),
-                Flat::<T, P>::load(k.point.acc_free),
-            );
-            let (vel, spin) = (Flat::<T, P>::load(k.point.vel), Normal::<T, P>::load(k.w));
-            let body_force = Vector::<O<T, P>, O<T, P>, O<T, P>>::load(l.body_force);
-            let body_couple = Vector::<O<T, P>, O<T, P>, O<T, P>>::load(l.body_couple);
-            let spin_momentum = Normal::<T, P>::load(l.spin_momentum);
-            let a = acc + ang_acc.cross(d) + free;
-            let dw = ang_acc + Normal::<T, P>::load(k.spin_acc_free);
-            let fluid_force = Flat::<T, P>::load(l.fluid_force)
-                - r.t2() * (r.t2().dot_with(a) * c.ma2)
-                - r.t3() * (r.t3().dot_with(a) * c.ma3);
-            let fluid_couple =
-                Normal::<T, P>::load(l.fluid_couple) - r.t1() * (r.t1().dot_with(dw) * c.ia);
-            let jdw = inertia_times(&r, c.j, dw);
-            *net_load = (a * c.mu - fluid_force - body_force).store();
-            *spin_load = (jdw + spin.cross(spin_momentum) - fluid_couple - body_couple).store();
-            fluid = fluid + fluid_force.dot_with(vel - current) + fluid_couple.dot_with(spin);
-            gravity = gravity + body_force.dot_with(vel) + body_couple.dot_with(spin);
-            kinetic = kinetic + vel.dot_with(a) * c.mu + spin.dot_with(jdw);
-        }
+        let cells = Cells {
+            kinematics: &w.cells,
+            sections: &self.sections,
+            friction: &self.friction,
+        };
+        let accelerations = (acc, ang_acc);
+        let out = (&mut w.net_load[..], &mut w.spin_load[..]);
+        let [fluid, gravity, kinetic] =
+            complete_cells::<T, Lanes<T>, P>(&cells, &w.loads, accelerations, water, out);
         let h = self.geom.h;
-        [fluid * h, (gravity * h).stored(), kinetic * h]
+        [fluid * h, gravity * h, kinetic * h]
     }
 
     /// [`Self::complete_loads`] in the plane, out of line (measured).
@@ -962,49 +933,49 @@ impl<T: Real> Dynamics<T> {
         }
     }
 
-    /// [`Self::kinetic_energy`] with the kinds of plane P.
-    fn kinetic_energy_in<P: Plane<T>>(&self) -> T
+    /// [`Self::kinetic_energy`] with the kinds of plane P, over the groups of cells.
+    fn kinetic_energy_in<P: Plane<Lanes<T>>>(&self) -> T
     where
-        T: Scalar<O<T, P>, I<T, P>>,
+        Lanes<T>: Scalar<O<Lanes<T>, P>, I<Lanes<T>, P>>,
     {
-        let (g, w) = (&self.geom, &self.work);
-        let mut e = T::zero();
-        for i in 0..g.cells {
-            let k = &w.cells[i];
-            let spin = Normal::<T, P>::load(k.w);
-            let inertia = inertia_times(&FrameRef::<T, P>::new(&k.frame), g.j[i], spin);
-            e = e + k.point.vel.norm_squared() * g.mu[i] + spin.dot_with(inertia);
+        let mut e = <Lanes<T>>::zero();
+        for (k, c) in self.work.cells.iter().zip(&self.sections) {
+            let spin = Normal::<Lanes<T>, P>::load(k.w);
+            let inertia = inertia_times(&FrameRef::<Lanes<T>, P>::new(&k.frame), c.j, spin);
+            e = e + k.point.vel.norm_squared() * c.mu + spin.dot_with(inertia);
         }
-        e * (0.5 * g.h)
+        e.total() * (0.5 * self.geom.h)
     }
 
     /// The linear impulse integral (mu r' + p) dX and the angular impulse about the
     /// world origin, integral [r x (mu r' + p) + R J R^T w + I_a w1 t1] dX
     /// (docs/model.md §3-D 9.3), world frame, from the last kinematics.
     pub fn impulse(&self, head: &HeadState<T>) -> (Vec3<T>, Vec3<T>) {
-        let (g, w) = (&self.geom, &self.work);
-        let (mut p, mut l) = (Vec3::zero(), Vec3::zero());
-        for i in 0..g.cells {
-            let k = &w.cells[i];
+        let zero = Vec3::<Lanes<T>>::zero();
+        let (mut p, mut l) = (zero, zero);
+        for (k, c) in self.work.cells.iter().zip(&self.sections) {
             let r = &k.frame;
-            let fluid = r.mul_vec(Vec3::new(T::zero(), k.v.y * g.ma2[i], k.v.z * g.ma3[i]));
-            let local = k.point.vel * g.mu[i] + fluid;
+            let fluid = r.mul_vec(Vec3::new(<Lanes<T>>::zero(), k.v.y * c.ma2, k.v.z * c.ma3));
+            let local = k.point.vel.scale_coef(c.mu) + fluid;
             p = p + local;
-            let spin = inertia_times::<T, Space>(&FrameRef::new(r), g.j[i], Stores::load(k.w));
-            let spin = spin.store() + r.c[0].scale(k.spin.x * g.ia[i]);
+            let frame = FrameRef::<Lanes<T>, Space>::new(r);
+            let spin = inertia_times(&frame, c.j, Stores::load(k.w));
+            let spin = spin.store() + r.c[0].scale(k.spin.x * c.ia);
             l = l + k.point.d.cross(local) + spin;
         }
-        let (p, l) = (head.to_world(p * g.h), head.to_world(l * g.h));
+        let total = |v: Vec3<Lanes<T>>| Vec3::new(v.x.total(), v.y.total(), v.z.total());
+        let h = self.geom.h;
+        let (p, l) = (head.to_world(total(p) * h), head.to_world(total(l) * h));
         (p, head.r0.cross(p) + l)
     }
 
     /// Centre of mass relative to r0, world frame, m, from the last kinematics.
     pub fn centre_of_mass_offset(&self, head: &HeadState<T>) -> Vec3<T> {
-        let (g, w) = (&self.geom, &self.work);
-        let mut s = Vec3::zero();
-        for i in 0..g.cells {
-            s = s + w.cells[i].point.d * g.mu[i];
+        let mut s = Vec3::<Lanes<T>>::zero();
+        for (k, c) in self.work.cells.iter().zip(&self.sections) {
+            s = s + k.point.d.scale_coef(c.mu);
         }
-        head.to_world(s * (g.h / g.mass))
+        let s = Vec3::new(s.x.total(), s.y.total(), s.z.total());
+        head.to_world(s * (self.geom.h / self.geom.mass))
     }
 }

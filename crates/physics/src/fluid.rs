@@ -71,28 +71,6 @@ impl Resistance {
         }
     }
 
-    /// Viscous lineic force on a cell in its section frame: the cross-flow drag
-    /// f_vt along t2 and t3 and the axial friction f_vl along t1 (docs/model.md §3-D 5),
-    /// for the velocity v relative to the water, N/m; `friction` is the friction law
-    /// resolved for this swimmer's cells ([`Friction::new`]).
-    #[inline(always)]
-    pub fn cell_viscous_force<T: Real>(
-        &self,
-        friction: &Friction,
-        geom: &Geometry,
-        cell: usize,
-        v: Vec3<T>,
-    ) -> Vec3<T> {
-        let drag = -0.5 * self.rho * self.cd2;
-        let c = &friction.cells[cell];
-        let axial = friction.cell_factor(c, v.x.abs()) * c.lineic;
-        Vec3::new(
-            axial * v.x,
-            v.y.abs() * v.y * (drag * geom.height[cell]),
-            v.z.abs() * v.z * (drag * geom.width[cell]),
-        )
-    }
-
     /// Nose pressure drag F_vH = -(1/2) rho C_p S |v1(0)| v1(0) along t1(0), N.
     #[inline]
     pub fn nose_drag<T: Real>(&self, geom: &Geometry, v1_nose: T) -> T {
@@ -179,6 +157,18 @@ impl Friction {
         }
     }
 
+    /// The axial friction's lineic force over v1 on cell `cell` at |v1| = `speed`,
+    /// kg/m^2... -(1/2) rho P (the integral of C_f over the cell) |v1| / h: the
+    /// factor of v1 in f_vl (docs/model.md §3-D 5). Zero past the last cell (a group's
+    /// padding).
+    #[inline]
+    pub fn lineic_factor<T: Real>(&self, cell: usize, speed: T) -> T {
+        match self.cells.get(cell) {
+            Some(c) => self.cell_factor(c, speed) * c.lineic,
+            None => T::zero(),
+        }
+    }
+
     /// The friction law's integral of C_f over the cell times |v1| (m^2/s), such that
     /// the mean lineic friction over the cell is -(1/2) rho P (this / h) v1 (docs/model.md
     /// §5).
@@ -225,9 +215,9 @@ pub struct ReactiveLoads<T: Real, P: Plane<T>> {
 /// c_r = -(r' - U_c) x p - I_a (dw/dt . t1) t1 - I_a w1 (w x t1).
 #[inline]
 pub fn reactive_loads<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
-    ma2: f64,
-    ma3: f64,
-    ia: f64,
+    ma2: T::Coef,
+    ma3: T::Coef,
+    ia: T::Coef,
     v: Flat<T, P>,
     spin: Normal<T, P>,
     current_rate: Option<Flat<T, P>>,
@@ -250,6 +240,20 @@ pub fn reactive_loads<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
         force,
         couple: moment - roll_couple,
     }
+}
+
+/// Viscous lineic force on a cell in its section frame: the axial friction f_vl
+/// along t1 and the cross-flow drag f_vt along t2 and t3 (docs/model.md §3-D 5), for
+/// the velocity v relative to the water, N/m. `axial` is the friction's factor of v1
+/// ([`Friction::lineic_factor`]); `drag_y` and `drag_z` are -(1/2) rho C_d2 times the
+/// section's height and width, kg/m^2.
+#[inline(always)]
+pub fn viscous_force<T: Real>(axial: T, drag_y: T::Coef, drag_z: T::Coef, v: Vec3<T>) -> Vec3<T> {
+    Vec3::new(
+        axial * v.x,
+        v.y.abs() * v.y * drag_y,
+        v.z.abs() * v.z * drag_z,
+    )
 }
 
 /// The Lighthill tail force F_rT = [v1 p - (1/2)(m_a2 v2^2 + m_a3 v3^2) t1] at X = L, in the

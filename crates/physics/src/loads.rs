@@ -1,7 +1,7 @@
 //! Internal loads by one backward sweep from the tail, and the actuation power
 //! (docs/model.md §3-D 7). Vectors in head-frame components.
 use super::geometry::Geometry;
-use super::kinematics::{CellKinematics, PointKinematics, Shape};
+use super::kinematics::{PointKinematics, Shape};
 use super::math::known::{Cross, Dot, Flat, FrameRef, I, Normal, O, Plane, Scalar, Stores};
 use super::math::{Mat3, Real, Vec3};
 
@@ -9,7 +9,6 @@ use super::math::{Mat3, Real, Vec3};
 pub type Sweep<T> = fn(
     &Geometry,
     &[PointKinematics<T>],
-    &[CellKinematics<T>],
     &[Vec3<T>],
     &[Vec3<T>],
     Vec3<T>,
@@ -24,14 +23,14 @@ pub type Power<T> = fn(&Shape<T>, &[Vec3<T>]) -> T;
 /// by the part [0, X) on the part (X, L], C about r(X).
 ///
 /// `net_load[i]` is the lineic mu r'' - f of segment i (N/m) and `spin_load[i]`
-/// its lineic d(R J R^T w)/dt - c (N m/m), applied at its midpoint. In the plane
+/// its lineic d(R J R^T w)/dt - c (N m/m), applied at its midpoint, the mean of its
+/// nodes (as in `kinematics`). In the plane
 /// ([`InPlane`](crate::math::known::InPlane)) the forces lie in it and the moments
 /// along e3.
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_from_tail<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
     geom: &Geometry,
     nodes: &[PointKinematics<T>],
-    cells: &[CellKinematics<T>],
     net_load: &[Vec3<T>],
     spin_load: &[Vec3<T>],
     tail_force: Vec3<T>,
@@ -45,19 +44,16 @@ pub fn sweep_from_tail<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
     let mut moment = Normal::<T, P>::load(Vec3::zero());
     internal_force[n] = force.store();
     internal_moment[n] = moment.store();
-    let segments = nodes
-        .windows(2)
-        .zip(cells)
-        .zip(net_load.iter().zip(spin_load))
-        .zip(
-            internal_force[..n]
-                .iter_mut()
-                .zip(&mut internal_moment[..n]),
-        );
-    for (((ends, cell), (&g, &spin)), (force_out, moment_out)) in segments.rev() {
+    let segments = nodes.windows(2).zip(net_load.iter().zip(spin_load)).zip(
+        internal_force[..n]
+            .iter_mut()
+            .zip(&mut internal_moment[..n]),
+    );
+    for ((ends, (&g, &spin)), (force_out, moment_out)) in segments.rev() {
         let (ra, rb) = (Flat::<T, P>::load(ends[0].d), Flat::<T, P>::load(ends[1].d));
         let (g, spin) = (Flat::<T, P>::load(g), Normal::<T, P>::load(spin));
-        let lever = Flat::<T, P>::load(cell.point.d) - ra;
+        let midpoint = (ends[0].d + ends[1].d) * 0.5;
+        let lever = Flat::<T, P>::load(midpoint) - ra;
         moment = moment + (rb - ra).cross(force) + (lever.cross(g) + spin) * h;
         force = force + g * h;
         *force_out = force.store();

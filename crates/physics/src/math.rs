@@ -31,6 +31,7 @@ use std::fmt::Debug;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 pub mod known;
+pub mod lanes;
 use known::{Eps, One, Zero};
 
 /// A real scalar: `f64`, or a dual number carrying a directional derivative.
@@ -59,7 +60,23 @@ pub trait Real:
     + Mul<Eps, Output = Eps>
     + Add<Eps, Output = Self>
     + Sub<Eps, Output = Self>
+    + Mul<<Self as Real>::Coef, Output = Self>
+    + Add<<Self as Real>::Coef, Output = Self>
+    + Sub<<Self as Real>::Coef, Output = Self>
 {
+    /// The kind of a cell's constant (a mass per length, an inertia) in a formula
+    /// over this scalar: `f64` for a scalar, one constant per lane for
+    /// [`lanes::Lanes`], whose lanes are several cells.
+    type Coef: Real;
+    /// The values of [`lanes::LANES`] cells of a per-cell loop over this scalar,
+    /// taken together ([`lanes::Group`]): [`lanes::Lanes`] for `f64`, the scalar
+    /// itself (one cell at a time) for a dual number.
+    type Lanes: lanes::Group<Self>;
+    /// The constant x as a cell constant of this scalar.
+    fn coef(x: f64) -> Self::Coef;
+    /// A cell constant as a value (zero derivative).
+    fn from_coef(c: Self::Coef) -> Self;
+
     /// Whether the scalar has a first-order part (a dual number), so that a
     /// near-plane evaluation ([`known::NearPlane`]) may be chosen over it.
     const HAS_FIRST_ORDER: bool;
@@ -107,7 +124,17 @@ pub trait Real:
 }
 
 impl Real for f64 {
+    type Coef = f64;
+    type Lanes = lanes::Lanes;
     const HAS_FIRST_ORDER: bool = false;
+    #[inline]
+    fn coef(x: f64) -> f64 {
+        x
+    }
+    #[inline]
+    fn from_coef(c: f64) -> f64 {
+        c
+    }
     #[inline]
     fn first_order(self) -> f64 {
         0.0
@@ -170,7 +197,17 @@ impl Real for f64 {
 /// the chain rule over the same `libm` values as `f64`, so a dual's value is the
 /// plain evaluation's up to the rounding of num-dual's division (a times 1/b).
 impl Real for Dual64 {
+    type Coef = f64;
+    type Lanes = Dual64;
     const HAS_FIRST_ORDER: bool = true;
+    #[inline]
+    fn coef(x: f64) -> f64 {
+        x
+    }
+    #[inline]
+    fn from_coef(c: f64) -> Dual64 {
+        Dual64::new(c, 0.0)
+    }
     #[inline]
     fn first_order(self) -> f64 {
         self.eps
@@ -294,6 +331,12 @@ impl<T: Real> Vec3<T> {
             self.z * o.x - self.x * o.z,
             self.x * o.y - self.y * o.x,
         )
+    }
+
+    /// The vector times a cell constant ([`Real::Coef`]).
+    #[inline]
+    pub fn scale_coef(self, k: T::Coef) -> Self {
+        Vec3::new(self.x * k, self.y * k, self.z * k)
     }
 
     #[inline]

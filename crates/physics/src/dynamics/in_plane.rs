@@ -163,7 +163,7 @@ mod tests {
         let mut read = vec![p, l, dynamics.centre_of_mass_offset(&head)];
         read.push(Vec3::new(kinetic, swept_power, zero));
         let w = &dynamics.work;
-        for k in &w.cells {
+        for k in (0..w.nodes.len() - 1).map(|i| w.cell(i)) {
             read.extend([k.point.d, k.point.vel, k.point.acc_free, k.v, k.spin, k.w]);
             read.push(k.spin_acc_free);
         }

@@ -5,6 +5,7 @@ use super::shape::Shape;
 use crate::math::known::{
     Cross, Flat, Forms, Frame, I, InPlane, NearPlane, Normal, O, Plane, Scalar, Space, Stores,
 };
+use crate::math::lanes::Group;
 use crate::math::{Mat3, Real, Vec3};
 
 /// Kinematics of one backbone point, head-frame components.
@@ -59,6 +60,38 @@ impl<T: Real> Default for CellKinematics<T> {
     }
 }
 
+impl<L: Real> CellKinematics<L> {
+    /// Lane l of a group of cells ([`Group`]): that cell's kinematics.
+    pub fn lane<T: Real>(&self, l: usize) -> CellKinematics<T>
+    where
+        L: Group<T>,
+    {
+        let v = |v: Vec3<L>| Vec3::new(v.x.lane(l), v.y.lane(l), v.z.lane(l));
+        CellKinematics {
+            point: PointKinematics {
+                d: v(self.point.d),
+                vel: v(self.point.vel),
+                acc_free: v(self.point.acc_free),
+            },
+            frame: Mat3::from_columns(v(self.frame.c[0]), v(self.frame.c[1]), v(self.frame.c[2])),
+            v: v(self.v),
+            spin: v(self.spin),
+            w: v(self.w),
+            spin_acc_free: v(self.spin_acc_free),
+        }
+    }
+}
+
+/// The vectors `f(l)` of the lanes of a group.
+#[inline(always)]
+fn gather_vec<T: Real, L: Group<T>>(f: impl Fn(usize) -> Vec3<T>) -> Vec3<L> {
+    Vec3::new(
+        L::gather(|l| f(l).x),
+        L::gather(|l| f(l).y),
+        L::gather(|l| f(l).z),
+    )
+}
+
 /// r - r0, r' and c of a node (docs/model.md §3-D 4), head-frame components.
 #[inline]
 fn node_kinematics<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
@@ -74,36 +107,46 @@ fn node_kinematics<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
 }
 
 /// Head-frame kinematics of every node and segment; `current` is U_c in head
-/// components. [`Forms::InPlane`]: the shape is planar ([`Shape::is_planar`]) and
-/// the head moves in that plane (v0 and the current with no third head-frame
-/// component, w0 along e3), so that every node and segment stays in the plane and
-/// every spin lies along e3: the same formulas with those components known to be
-/// zero; [`Forms::NearPlane`]: so are their values, their first-order parts are not.
+/// components. The segments' go into `cells` in groups of `L::LANES` ([`Group`]),
+/// the last padded with segments at rest. [`Forms::InPlane`]: the shape is planar
+/// ([`Shape::is_planar`]) and the head moves in that plane (v0 and the current with no
+/// third head-frame component, w0 along e3), so that every node and segment stays in
+/// the plane and every spin lies along e3: the same formulas with those components
+/// known to be zero; [`Forms::NearPlane`]: so are their values, their first-order
+/// parts are not.
 pub fn body_kinematics<T: Real>(
     forms: Forms,
     head: &HeadState<T>,
     shape: &Shape<T>,
     current: Vec3<T>,
-    cells: &mut [CellKinematics<T>],
+    cells: &mut [CellKinematics<T::Lanes>],
     nodes: &mut [PointKinematics<T>],
 ) {
+    type L<T> = <T as Real>::Lanes;
     match forms {
-        Forms::InPlane => body_kinematics_in::<T, InPlane>(head, shape, current, cells, nodes),
-        Forms::NearPlane => body_kinematics_in::<T, NearPlane>(head, shape, current, cells, nodes),
-        Forms::Space => body_kinematics_in::<T, Space>(head, shape, current, cells, nodes),
+        Forms::InPlane => {
+            body_kinematics_in::<T, L<T>, InPlane>(head, shape, current, cells, nodes)
+        }
+        Forms::NearPlane => {
+            body_kinematics_in::<T, L<T>, NearPlane>(head, shape, current, cells, nodes)
+        }
+        Forms::Space => body_kinematics_in::<T, L<T>, Space>(head, shape, current, cells, nodes),
     }
 }
 
 /// [`body_kinematics`] with the kinds of plane P (its own function for each plane,
 /// so that neither is compiled into the other's loop).
 #[inline(never)]
-fn body_kinematics_in<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
+fn body_kinematics_in<T, L, P: Plane<T> + Plane<L>>(
     head: &HeadState<T>,
     shape: &Shape<T>,
     current: Vec3<T>,
-    cells: &mut [CellKinematics<T>],
+    cells: &mut [CellKinematics<L>],
     nodes: &mut [PointKinematics<T>],
-) {
+) where
+    T: Scalar<O<T, P>, I<T, P>>,
+    L: Group<T> + Scalar<O<L, P>, I<L, P>>,
+{
     let v0 = Flat::<T, P>::load(head.v0_head);
     let w0 = Normal::<T, P>::load(head.w0_head);
     let xi = shape.xi.iter().zip(&shape.xi_rate).zip(&shape.xi_acc);
@@ -121,25 +164,38 @@ fn body_kinematics_in<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
             acc_free: acc_free.store(),
         };
     }
-    let current = Flat::<T, P>::load(current);
-    let segments = shape
-        .mid_frame
-        .iter()
-        .zip(&shape.mid_spin)
-        .zip(&shape.mid_spin_rate)
-        .zip(nodes.windows(2));
-    for (cell, (((&stored_frame, &spin), &spin_rate), ends)) in cells.iter_mut().zip(segments) {
-        let (a, b) = (&ends[0], &ends[1]);
-        let point = PointKinematics {
-            d: (a.d + b.d) * 0.5,
-            vel: (a.vel + b.vel) * 0.5,
-            acc_free: (a.acc_free + b.acc_free) * 0.5,
+    let splat = |v: Vec3<T>| gather_vec::<T, L>(|_| v);
+    let current = Flat::<L, P>::load(splat(current));
+    let w0 = Normal::<L, P>::load(splat(head.w0_head));
+    let n = shape.mid_frame.len().min(nodes.len() - 1);
+    let (frames, spins, spin_rates) = (
+        &shape.mid_frame[..n],
+        &shape.mid_spin[..n],
+        &shape.mid_spin_rate[..n],
+    );
+    let nodes = &nodes[..=n];
+    for (group, cell) in cells.iter_mut().enumerate() {
+        // The last group's padding repeats the last segment, whose loads its
+        // sections (all zero) cancel.
+        let index = |l: usize| (group * L::LANES + l).min(n - 1);
+        let lanes = |f: &dyn Fn(usize) -> Vec3<T>| gather_vec::<T, L>(|l| f(index(l)));
+        let column = |c: usize| lanes(&|i| frames[i].c[c]);
+        let ends = |f: fn(&PointKinematics<T>) -> Vec3<T>| {
+            let (a, b) = (lanes(&|i| f(&nodes[i])), lanes(&|i| f(&nodes[i + 1])));
+            (a + b) * 0.5
         };
-        let frame = Frame::<T, P>::read(&stored_frame);
-        let relative_spin = frame.mul_vec(Normal::<T, P>::load(spin));
+        let point = PointKinematics {
+            d: ends(|p| p.d),
+            vel: ends(|p| p.vel),
+            acc_free: ends(|p| p.acc_free),
+        };
+        let stored_frame = Mat3::from_columns(column(0), column(1), column(2));
+        let (spin, spin_rate) = (lanes(&|i| spins[i]), lanes(&|i| spin_rates[i]));
+        let frame = Frame::<L, P>::read(&stored_frame);
+        let relative_spin = frame.mul_vec(Normal::<L, P>::load(spin));
         let w = w0 + relative_spin;
-        let spin_rate = frame.mul_vec(Normal::<T, P>::load(spin_rate));
-        let vel = Flat::<T, P>::load(point.vel);
+        let spin_rate = frame.mul_vec(Normal::<L, P>::load(spin_rate));
+        let vel = Flat::<L, P>::load(point.vel);
         *cell = CellKinematics {
             point,
             frame: stored_frame,

@@ -337,7 +337,7 @@ impl<T: Real> Kind<T> for Eps {
 
 /// The kind of a component out of the plane: the scalar T in space, [`Zero`] in
 /// the plane, [`Eps`] near it.
-pub trait Off<T>:
+pub trait Off<T: Real>:
     Kind<T>
     + Add<Output = Self>
     + Sub<Output = Self>
@@ -345,6 +345,7 @@ pub trait Off<T>:
     + Neg<Output = Self>
     + Mul<f64, Output = Self>
     + Mul<T, Output = Self>
+    + Mul<T::Coef, Output = Self>
     + Add<T, Output = T>
     + Sub<T, Output = T>
     + Add<Zero, Output = Self>
@@ -382,9 +383,10 @@ pub trait Plane<T: Real>: Copy + 'static {
     type I: Unit<T>
         + Mul<Self::O, Output = Self::O>
         + Sub<Self::O, Output = Self::I>
-        + Mul<f64, Output = Self::C>;
-    /// A sum of constants and of t3's third component: a scalar in space, an f64 in
-    /// the plane (the mass tensor's mu + m_a3 and the inertia's j3 along e3).
+        + Mul<T::Coef, Output = Self::C>;
+    /// A sum of constants and of t3's third component: a scalar in space, a cell
+    /// constant in the plane (the mass tensor's mu + m_a3 and the inertia's j3 along
+    /// e3).
     type C: Copy
         + Debug
         + Mul<f64, Output = Self::C>
@@ -397,8 +399,8 @@ pub trait Plane<T: Real>: Copy + 'static {
     /// side: their accelerations are zero whatever that block is.
     const DECOUPLED: bool;
 
-    /// The constant x of kind C.
-    fn constant(x: f64) -> Self::C;
+    /// The cell constant x of kind C.
+    fn constant(x: T::Coef) -> Self::C;
     /// A value of kind C as a scalar.
     fn real(c: Self::C) -> T;
     /// A vector out of the plane and zero for a body that stays in it (the net
@@ -432,8 +434,8 @@ impl<T: Real> Plane<T> for Space {
     const DECOUPLED: bool = false;
 
     #[inline]
-    fn constant(x: f64) -> T {
-        T::cst(x)
+    fn constant(x: T::Coef) -> T {
+        T::from_coef(x)
     }
     #[inline]
     fn real(c: T) -> T {
@@ -460,16 +462,16 @@ pub struct NearPlane;
 impl<T: Real> Plane<T> for NearPlane {
     type O = Eps;
     type I = One;
-    type C = f64;
+    type C = T::Coef;
     const DECOUPLED: bool = false;
 
     #[inline]
-    fn constant(x: f64) -> f64 {
+    fn constant(x: T::Coef) -> T::Coef {
         x
     }
     #[inline]
-    fn real(c: f64) -> T {
-        T::cst(c)
+    fn real(c: T::Coef) -> T {
+        T::from_coef(c)
     }
     #[inline]
     fn off(f: impl FnOnce() -> Vec3<T>) -> Vector<Eps, Eps, Eps> {
@@ -481,16 +483,16 @@ impl<T: Real> Plane<T> for NearPlane {
 impl<T: Real> Plane<T> for InPlane {
     type O = Zero;
     type I = One;
-    type C = f64;
+    type C = T::Coef;
     const DECOUPLED: bool = true;
 
     #[inline]
-    fn constant(x: f64) -> f64 {
+    fn constant(x: T::Coef) -> T::Coef {
         x
     }
     #[inline]
-    fn real(c: f64) -> T {
-        T::cst(c)
+    fn real(c: T::Coef) -> T {
+        T::from_coef(c)
     }
     #[inline]
     fn off(_: impl FnOnce() -> Vec3<T>) -> Vector<Zero, Zero, Zero> {

@@ -1,0 +1,231 @@
+//! The two loops over the cells of an evaluation's loads (docs/model.md §3-D 5, 6,
+//! 8), in groups of cells ([`Group`], docs/model.md "Cells in lanes"): two cells per
+//! pass over f64 ([`Lanes`](crate::math::lanes::Lanes)), one over dual numbers. Each
+//! cell goes through the scalar's own formulas; a sum over the cells is summed lane
+//! by lane and its lanes are added at the end, so every platform associates it alike.
+use super::{BodyLoads, CellLoads, Section, Sym3, Tensors, Water, hat_sandwich, inertia_times};
+use crate::fluid::{self, Friction};
+use crate::kinematics::CellKinematics;
+use crate::math::known::{
+    C, Cross, Dot, Flat, FrameRef, I, Kind, Normal, O, Plane, Scalar, Scalar3, Stores, Vector,
+};
+use crate::math::lanes::Group;
+use crate::math::{Real, Vec3};
+
+/// What the loops read of every group of cells: its kinematics and its constants
+/// (of the group's scalar L), and the friction law.
+pub(super) struct Cells<'a, L: Real> {
+    pub kinematics: &'a [CellKinematics<L>],
+    pub sections: &'a [Section<L::Coef>],
+    pub friction: &'a Friction,
+}
+
+/// The sums over the cells of the blocks of M q'' = b (before the factor h), as
+/// values (a known zero stored as zero).
+pub(super) struct Sums<T: Real> {
+    pub lin: Sym3<T, T, T>,
+    pub ang: Sym3<T, T, T>,
+    /// The rows of the sum of Mc hat(d).
+    pub cross_block: [Vec3<T>; 3],
+    pub b_lin: Vec3<T>,
+    pub b_ang: Vec3<T>,
+}
+
+/// The loads of every cell without their q''-dependent parts, into `loads` (one
+/// record per group), and the sums of the system's blocks (docs/model.md §3-D 6;
+/// see `Dynamics::assemble`).
+pub(super) fn assemble_cells<T: Real, L, P: Plane<L>>(
+    cells: &Cells<'_, L>,
+    water: &Water<T>,
+    body: &BodyLoads,
+    loads: &mut [CellLoads<L>],
+) -> Sums<T>
+where
+    L: Group<T> + Scalar3<O<L, P>, I<L, P>, C<L, P>>,
+{
+    let (zero, zero_off) = (L::zero(), <O<L, P>>::load(L::zero()));
+    let mut lin = Sym3 {
+        xx: zero,
+        yx: zero,
+        yy: zero,
+        zx: zero_off,
+        zy: zero_off,
+        zz: P::constant(L::coef(0.0)),
+    };
+    let mut ang = Sym3 {
+        xx: zero,
+        yx: zero,
+        yy: zero,
+        zx: zero_off,
+        zy: zero_off,
+        zz: zero,
+    };
+    let (flat_zero, normal_zero) = (
+        Flat::<L, P>::load(Vec3::zero()),
+        Normal::<L, P>::load(Vec3::zero()),
+    );
+    let mut cross_block = (normal_zero, normal_zero, flat_zero);
+    let (mut b_lin, mut b_ang) = (flat_zero, normal_zero);
+    let current_rate = Flat::<L, P>::load(splat(water.current_rate));
+    let up = splat::<T, L>(water.up);
+    let groups = cells.kinematics.iter().zip(cells.sections).zip(loads);
+    for (group, ((k, c), out)) in groups.enumerate() {
+        let (mu, ma2, ma3, ia, j) = (c.mu, c.ma2, c.ma3, c.ia, c.j);
+        let r = FrameRef::<L, P>::new(&k.frame);
+        let (v, spin) = (Flat::<L, P>::load(k.v), Normal::<L, P>::load(k.spin));
+        let section_current_rate = if water.steady {
+            None
+        } else {
+            Some(r.tr_mul_vec(current_rate))
+        };
+        let reactive = fluid::reactive_loads::<L, P>(ma2, ma3, ia, v, spin, section_current_rate);
+        let axial =
+            k.v.x
+                .abs()
+                .each(|l, speed| cells.friction.lineic_factor(group * L::LANES + l, speed));
+        let viscous = fluid::viscous_force(axial, c.drag_y, c.drag_z, k.v);
+        let local = r.mul_vec(reactive.force + Flat::<L, P>::load(viscous));
+        // The Froude-Krylov force of an accelerating current (docs/model.md §3-D 5).
+        let fluid_force = if water.steady {
+            local
+        } else {
+            local + current_rate * c.displaced
+        };
+        let fluid_couple = r.mul_vec(reactive.couple);
+        let body_force = P::off(|| up.scale_coef((c.displaced - mu) * body.weight));
+        let body_couple = P::off(|| {
+            let arm = mu * body.weight * body.ballast_offset;
+            k.frame.c[2].cross(up).scale_coef(arm)
+        });
+        // J w from the section components of w.
+        let jw = r.mul_vec(Vector::new(spin.x * j[0], spin.y * j[1], spin.z * j[2]));
+
+        *out = CellLoads {
+            fluid_force: fluid_force.store(),
+            fluid_couple: fluid_couple.store(),
+            body_force: body_force.store(),
+            body_couple: body_couple.store(),
+            spin_momentum: jw.store(),
+        };
+
+        let (t1, t2, t3) = (r.t1(), r.t2(), r.t3());
+        let mc = Tensors::<P>::mass(mu, t2, ma2, t3, ma3);
+        let jeff = Tensors::<P>::inertia(t1, j[0] + ia, t2, j[1], t3, j[2]);
+        let d = Flat::<L, P>::load(k.point.d);
+        let load = fluid_force + body_force
+            - Tensors::<P>::mul_flat(&mc, Flat::<L, P>::load(k.point.acc_free));
+        b_lin = b_lin + load;
+        b_ang = b_ang + d.cross(load) + fluid_couple + body_couple
+            - Tensors::<P>::mul_normal(&jeff, Normal::<L, P>::load(k.spin_acc_free))
+            - Normal::<L, P>::load(k.w).cross(jw);
+        let p = Tensors::<P>::rows_cross(&mc, d);
+        cross_block = (
+            cross_block.0 + p.0,
+            cross_block.1 + p.1,
+            cross_block.2 + p.2,
+        );
+        lin = lin + mc;
+        ang = ang + jeff + hat_sandwich::<L, P>(p, d);
+    }
+    let (p0, p1, p2) = cross_block;
+    Sums {
+        lin: total_tensor(lin, P::real),
+        ang: total_tensor(ang, |zz| zz),
+        cross_block: [total(p0.store()), total(p1.store()), total(p2.store())],
+        b_lin: total(b_lin.store()),
+        b_ang: total(b_ang.store()),
+    }
+}
+
+/// The whole fluid loads and the net loads of every cell from r'' and dw/dt, into
+/// `net_load` and `spin_load` (one per cell), and the powers P_f, P_g and dKE/dt
+/// over the cells before the factor h (see `Dynamics::complete_loads`).
+pub(super) fn complete_cells<T: Real, L, P: Plane<L>>(
+    cells: &Cells<'_, L>,
+    loads: &[CellLoads<L>],
+    (acc, ang_acc): (Vec3<T>, Vec3<T>),
+    water: &Water<T>,
+    (net_load, spin_load): (&mut [Vec3<T>], &mut [Vec3<T>]),
+) -> [T; 3]
+where
+    L: Group<T> + Scalar<O<L, P>, I<L, P>>,
+{
+    let (acc, ang_acc) = (
+        Flat::<L, P>::load(splat(acc)),
+        Normal::<L, P>::load(splat(ang_acc)),
+    );
+    let current = Flat::<L, P>::load(splat(water.current));
+    let (mut fluid, mut gravity, mut kinetic) = (L::zero(), <O<L, P>>::load(L::zero()), L::zero());
+    let groups = cells.kinematics.iter().zip(cells.sections).zip(loads);
+    for (group, ((k, c), l)) in groups.enumerate() {
+        let r = FrameRef::<L, P>::new(&k.frame);
+        let (d, free) = (
+            Flat::<L, P>::load(k.point.d),
+            Flat::<L, P>::load(k.point.acc_free),
+        );
+        let (vel, spin) = (Flat::<L, P>::load(k.point.vel), Normal::<L, P>::load(k.w));
+        let body_force = Vector::<O<L, P>, O<L, P>, O<L, P>>::load(l.body_force);
+        let body_couple = Vector::<O<L, P>, O<L, P>, O<L, P>>::load(l.body_couple);
+        let spin_momentum = Normal::<L, P>::load(l.spin_momentum);
+        let a = acc + ang_acc.cross(d) + free;
+        let dw = ang_acc + Normal::<L, P>::load(k.spin_acc_free);
+        let fluid_force = Flat::<L, P>::load(l.fluid_force)
+            - r.t2() * (r.t2().dot_with(a) * c.ma2)
+            - r.t3() * (r.t3().dot_with(a) * c.ma3);
+        let fluid_couple =
+            Normal::<L, P>::load(l.fluid_couple) - r.t1() * (r.t1().dot_with(dw) * c.ia);
+        let jdw = inertia_times(&r, c.j, dw);
+        scatter(
+            net_load,
+            group,
+            (a * c.mu - fluid_force - body_force).store(),
+        );
+        scatter(
+            spin_load,
+            group,
+            (jdw + spin.cross(spin_momentum) - fluid_couple - body_couple).store(),
+        );
+        fluid = fluid + fluid_force.dot_with(vel - current) + fluid_couple.dot_with(spin);
+        gravity = gravity + body_force.dot_with(vel) + body_couple.dot_with(spin);
+        kinetic = kinetic + vel.dot_with(a) * c.mu + spin.dot_with(jdw);
+    }
+    [fluid.total(), gravity.stored().total(), kinetic.total()]
+}
+
+/// Every cell's lane of `v` into its cell's place in `to` (none for the padding).
+#[inline(always)]
+fn scatter<T: Real, L: Group<T>>(to: &mut [Vec3<T>], group: usize, v: Vec3<L>) {
+    for l in 0..L::LANES {
+        if let Some(out) = to.get_mut(group * L::LANES + l) {
+            *out = Vec3::new(v.x.lane(l), v.y.lane(l), v.z.lane(l));
+        }
+    }
+}
+
+/// The same vector in every lane.
+#[inline(always)]
+fn splat<T: Real, L: Group<T>>(v: Vec3<T>) -> Vec3<L> {
+    Vec3::new(L::gather(|_| v.x), L::gather(|_| v.y), L::gather(|_| v.z))
+}
+
+/// The sum of the lanes of each component.
+#[inline(always)]
+fn total<T: Real, L: Group<T>>(v: Vec3<L>) -> Vec3<T> {
+    Vec3::new(v.x.total(), v.y.total(), v.z.total())
+}
+
+/// A tensor's lanes summed, its known components stored; `zz` gives its zz as a value.
+#[inline(always)]
+fn total_tensor<T: Real, L: Group<T> + Kind<L>, Off: Kind<L>, Z>(
+    s: Sym3<L, Off, Z>,
+    zz: impl Fn(Z) -> L,
+) -> Sym3<T, T, T> {
+    Sym3 {
+        xx: s.xx.total(),
+        yx: s.yx.total(),
+        yy: s.yy.total(),
+        zx: s.zx.stored().total(),
+        zy: s.zy.stored().total(),
+        zz: zz(s.zz).total(),
+    }
+}
