@@ -86,7 +86,8 @@ pub struct Workspace<T: Real = f64> {
     /// Each group of segments' loads ([`Real::Lanes`]), from the assembly to the net
     /// loads.
     loads: Vec<CellLoads<Lanes<T>>>,
-    /// mu r'' - f and d(R J R^T w)/dt - c per cell, N/m and N m/m.
+    /// mu r'' - f and d(R J R^T w)/dt - c per cell, N/m and N m/m, of the evaluation
+    /// that [`Dynamics::internal_loads`] last swept.
     net_load: Vec<Vec3<T>>,
     spin_load: Vec<Vec3<T>>,
     /// N and C at the nodes (C about r(X)), N and N m, of the evaluation that
@@ -95,6 +96,10 @@ pub struct Workspace<T: Real = f64> {
     pub internal_moment: Vec<Vec3<T>>,
     /// F_rT of the last evaluation, head-frame components, N: the sweep's start.
     tail_force: Vec3<T>,
+    /// The last evaluation's head-frame dV0/dt and dw0/dt (m/s^2, rad/s^2) and U_c
+    /// (m/s), from which the sweep takes the net loads.
+    accelerations: (Vec3<T>, Vec3<T>),
+    current: Vec3<T>,
     /// The kinds of the kinematics above: of a body that stays in its plane
     /// (`in_plane`: every w along e3), of the tangent of such a body out of it
     /// ([`NearPlane`]: every value out of the plane is zero), or general.
@@ -120,6 +125,8 @@ impl<T: Real> Workspace<T> {
             internal_force: vec![z; n + 1],
             internal_moment: vec![z; n + 1],
             tail_force: z,
+            accelerations: (z, z),
+            current: z,
             forms: Forms::Space,
         }
     }
@@ -688,6 +695,13 @@ impl<T: Real> Dynamics<T> {
     /// round-off. Only the outputs and diagnostics need the loads themselves, so the
     /// right-hand side leaves the sweep to them.
     pub fn internal_loads(&mut self) -> T {
+        if !Self::NET_LOADS_IN_EVALUATION {
+            match self.work.forms {
+                Forms::InPlane => self.net_loads::<InPlane>(),
+                Forms::NearPlane => self.net_loads::<NearPlane>(),
+                Forms::Space => self.net_loads::<Space>(),
+            }
+        }
         let w = &mut self.work;
         let (sweep, power): (loads::Sweep<T>, loads::Power<T>) = match w.forms {
             Forms::InPlane => (
@@ -869,11 +883,19 @@ impl<T: Real> Dynamics<T> {
         -(nose.dv1_free * self.geom.ma1_head) + self.resistance.nose_drag(&self.geom, nose.v.x)
     }
 
-    /// The whole fluid loads and the net loads of every cell from r'' and dw/dt,
-    /// and the powers they make (docs/model.md §3-D 8): P_f over the fluid loads
-    /// relative to the water (without the point loads, added by the caller), P_g,
-    /// and dKE/dt. In the plane ([`InPlane`]) the weight's loads are known zeros
-    /// (`in_plane`: no net weight), so P_g is zero.
+    /// Whether an evaluation leaves the net loads in the workspace. A dual evaluation
+    /// is a directional derivative, whose outputs' tangents sweep the internal loads
+    /// after it (so it does); a plain one is mostly a step's stage, whose net loads
+    /// only the outputs at a communication point read, so [`Self::internal_loads`]
+    /// takes them there (one pass over the cells more per output, one pass's share
+    /// less per stage).
+    const NET_LOADS_IN_EVALUATION: bool = T::HAS_FIRST_ORDER;
+
+    /// The whole fluid loads of every cell from r'' and dw/dt, and the powers they
+    /// make (docs/model.md §3-D 8): P_f over the fluid loads relative to the water
+    /// (without the point loads, added by the caller), P_g, and dKE/dt. In the plane
+    /// ([`InPlane`]) the weight's loads are known zeros (`in_plane`: no net weight), so
+    /// P_g is zero. With them, the net loads ([`Self::NET_LOADS_IN_EVALUATION`]).
     fn complete_loads<P: Plane<T> + Plane<Lanes<T>>>(
         &mut self,
         acc: Vec3<T>,
@@ -884,17 +906,34 @@ impl<T: Real> Dynamics<T> {
         Lanes<T>: Scalar<O<Lanes<T>, P>, I<Lanes<T>, P>>,
     {
         let w = &mut self.work;
+        (w.accelerations, w.current) = ((acc, ang_acc), water.current);
         let cells = Cells {
             kinematics: &w.cells,
             sections: &self.sections,
             friction: &self.friction,
         };
-        let accelerations = (acc, ang_acc);
-        let out = (&mut w.net_load[..], &mut w.spin_load[..]);
+        let net =
+            Self::NET_LOADS_IN_EVALUATION.then_some((&mut w.net_load[..], &mut w.spin_load[..]));
         let [fluid, gravity, kinetic] =
-            complete_cells::<T, Lanes<T>, P>(&cells, &w.loads, accelerations, water, out);
+            complete_cells::<T, Lanes<T>, P>(&cells, &w.loads, w.accelerations, w.current, net);
         let h = self.geom.h;
         [fluid * h, gravity * h, kinetic * h]
+    }
+
+    /// The net loads of every cell of the last evaluation, into the workspace: its
+    /// [`Self::complete_loads`] again, with the same inputs.
+    fn net_loads<P: Plane<T> + Plane<Lanes<T>>>(&mut self)
+    where
+        Lanes<T>: Scalar<O<Lanes<T>, P>, I<Lanes<T>, P>>,
+    {
+        let w = &mut self.work;
+        let cells = Cells {
+            kinematics: &w.cells,
+            sections: &self.sections,
+            friction: &self.friction,
+        };
+        let out = Some((&mut w.net_load[..], &mut w.spin_load[..]));
+        complete_cells::<T, Lanes<T>, P>(&cells, &w.loads, w.accelerations, w.current, out);
     }
 
     /// [`Self::complete_loads`] in the plane, out of line (measured).

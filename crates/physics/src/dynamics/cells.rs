@@ -137,15 +137,16 @@ where
     }
 }
 
-/// The whole fluid loads and the net loads of every cell from r'' and dw/dt, into
-/// `net_load` and `spin_load` (one per cell), and the powers P_f, P_g and dKE/dt
-/// over the cells before the factor h (see `Dynamics::complete_loads`).
+/// The whole fluid loads of every cell from r'' and dw/dt (head-frame components)
+/// and the powers P_f, P_g and dKE/dt over the cells before the factor h (see
+/// `Dynamics::complete_loads`), for the water's velocity `current`; with `net`, the
+/// net loads into it, one per cell (`net_load`, `spin_load`).
 pub(super) fn complete_cells<T: Real, L, P: Plane<L>>(
     cells: &Cells<'_, L>,
     loads: &[CellLoads<L>],
     (acc, ang_acc): (Vec3<T>, Vec3<T>),
-    water: &Water<T>,
-    (net_load, spin_load): (&mut [Vec3<T>], &mut [Vec3<T>]),
+    current: Vec3<T>,
+    mut net: Option<(&mut [Vec3<T>], &mut [Vec3<T>])>,
 ) -> [T; 3]
 where
     L: Group<T> + Scalar<O<L, P>, I<L, P>>,
@@ -154,7 +155,7 @@ where
         Flat::<L, P>::load(splat(acc)),
         Normal::<L, P>::load(splat(ang_acc)),
     );
-    let current = Flat::<L, P>::load(splat(water.current));
+    let current = Flat::<L, P>::load(splat(current));
     let (mut fluid, mut gravity, mut kinetic) = (L::zero(), <O<L, P>>::load(L::zero()), L::zero());
     let groups = cells.kinematics.iter().zip(cells.sections).zip(loads);
     for (group, ((k, c), l)) in groups.enumerate() {
@@ -175,16 +176,15 @@ where
         let fluid_couple =
             Normal::<L, P>::load(l.fluid_couple) - r.t1() * (r.t1().dot_with(dw) * c.ia);
         let jdw = inertia_times(&r, c.j, dw);
-        scatter(
-            net_load,
-            group,
-            (a * c.mu - fluid_force - body_force).store(),
-        );
-        scatter(
-            spin_load,
-            group,
-            (jdw + spin.cross(spin_momentum) - fluid_couple - body_couple).store(),
-        );
+        if let Some((net_load, spin_load)) = &mut net {
+            let spin_net = jdw + spin.cross(spin_momentum) - fluid_couple - body_couple;
+            scatter(
+                net_load,
+                group,
+                (a * c.mu - fluid_force - body_force).store(),
+            );
+            scatter(spin_load, group, spin_net.store());
+        }
         fluid = fluid + fluid_force.dot_with(vel - current) + fluid_couple.dot_with(spin);
         gravity = gravity + body_force.dot_with(vel) + body_couple.dot_with(spin);
         kinetic = kinetic + vel.dot_with(a) * c.mu + spin.dot_with(jdw);

@@ -178,10 +178,10 @@ fn body_kinematics_in<T, L, P: Plane<T> + Plane<L>>(
         // The last group's padding repeats the last segment, whose loads its
         // sections (all zero) cancel.
         let index = |l: usize| (group * L::LANES + l).min(n - 1);
-        let lanes = |f: &dyn Fn(usize) -> Vec3<T>| gather_vec::<T, L>(|l| f(index(l)));
-        let column = |c: usize| lanes(&|i| frames[i].c[c]);
+        let column = |c: usize| gather_vec::<T, L>(|l| frames[index(l)].c[c]);
         let ends = |f: fn(&PointKinematics<T>) -> Vec3<T>| {
-            let (a, b) = (lanes(&|i| f(&nodes[i])), lanes(&|i| f(&nodes[i + 1])));
+            let a = gather_vec::<T, L>(|l| f(&nodes[index(l)]));
+            let b = gather_vec::<T, L>(|l| f(&nodes[index(l) + 1]));
             (a + b) * 0.5
         };
         let point = PointKinematics {
@@ -190,7 +190,8 @@ fn body_kinematics_in<T, L, P: Plane<T> + Plane<L>>(
             acc_free: ends(|p| p.acc_free),
         };
         let stored_frame = Mat3::from_columns(column(0), column(1), column(2));
-        let (spin, spin_rate) = (lanes(&|i| spins[i]), lanes(&|i| spin_rates[i]));
+        let spin = gather_vec::<T, L>(|l| spins[index(l)]);
+        let spin_rate = gather_vec::<T, L>(|l| spin_rates[index(l)]);
         let frame = Frame::<L, P>::read(&stored_frame);
         let relative_spin = frame.mul_vec(Normal::<L, P>::load(spin));
         let w = w0 + relative_spin;
