@@ -229,3 +229,65 @@ fn total_tensor<T: Real, L: Group<T> + Kind<L>, Off: Kind<L>, Z>(
         zz: zz(s.zz).total(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use num_dual::Dual64;
+
+    use super::super::{Dynamics, State, state};
+    use crate::gait::N_FILTERS;
+    use crate::math::Real;
+    use crate::params::{GaitInputs, Params};
+    use crate::swimmer::Swimmer;
+
+    /// The helix's state at t = 1.3 s on `cells` cells, and its inputs.
+    fn helix_point(cells: usize) -> (Params, State, [f64; N_FILTERS]) {
+        let mut params = Params::default();
+        params.solver.cells = cells;
+        let inputs = GaitInputs {
+            pitch_amplitude: 0.08,
+            pitch_phase: std::f64::consts::FRAC_PI_2,
+            ..GaitInputs::default()
+        };
+        let mut swimmer = Swimmer::new(params.clone(), inputs).unwrap();
+        swimmer.advance_to(1.3).unwrap();
+        (params, *swimmer.state(), inputs.to_array())
+    }
+
+    /// The state derivative, the powers and the swept internal loads' power of one
+    /// evaluation over T.
+    fn evaluate<T: Real>(params: &Params, y: &State, u: &[f64; N_FILTERS]) -> Vec<f64> {
+        let mut dynamics = Dynamics::<T>::new(params);
+        let (y, u) = (y.map(T::cst), u.map(T::cst));
+        let mut dy = [T::zero(); state::LEN];
+        let e = dynamics.evaluate(&y, &u, &mut dy);
+        let swept = dynamics.internal_loads();
+        let head = Dynamics::head_state(&y);
+        let (p, l) = dynamics.impulse(&head);
+        let mut all: Vec<T> = dy.to_vec();
+        all.extend([e.power_fluid, e.power_gravity, e.kinetic_energy_rate, swept]);
+        all.extend([dynamics.kinetic_energy(), p.x, p.y, l.z]);
+        all.into_iter().map(T::re).collect()
+    }
+
+    #[test]
+    fn two_cells_a_pass_give_one_cell_a_pass_to_round_off_for_any_number_of_cells() {
+        // f64 takes the cells two by two (an odd N pads its last pair), dual numbers one
+        // by one: the same sums in another order. A padding that added anything, or a
+        // lane read from the wrong cell, would move the loads by a cell's share.
+        for cells in [9, 10, 101] {
+            let (params, y, u) = helix_point(cells);
+            let (pairs, singles) = (
+                evaluate::<f64>(&params, &y, &u),
+                evaluate::<Dual64>(&params, &y, &u),
+            );
+            let scale = singles.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (k, (a, b)) in pairs.iter().zip(&singles).enumerate() {
+                assert!(
+                    (a - b).abs() <= 1e-12 * scale,
+                    "N = {cells}, value {k}: {a} in pairs, {b} one by one"
+                );
+            }
+        }
+    }
+}
