@@ -20,6 +20,9 @@ pub(super) struct Cells<'a, L: Real> {
     pub friction: &'a Friction,
 }
 
+/// Where the net loads of every cell go, one per cell: `net_load` and `spin_load`.
+pub(super) type NetLoads<'a, T> = (&'a mut [Vec3<T>], &'a mut [Vec3<T>]);
+
 /// The sums over the cells of the blocks of M q'' = b (before the factor h), as
 /// values (a known zero stored as zero).
 pub(super) struct Sums<T: Real> {
@@ -146,7 +149,7 @@ pub(super) fn complete_cells<T: Real, L, P: Plane<L>>(
     loads: &[CellLoads<L>],
     (acc, ang_acc): (Vec3<T>, Vec3<T>),
     current: Vec3<T>,
-    mut net: Option<(&mut [Vec3<T>], &mut [Vec3<T>])>,
+    mut net: Option<NetLoads<'_, T>>,
 ) -> [T; 3]
 where
     L: Group<T> + Scalar<O<L, P>, I<L, P>>,
