@@ -161,7 +161,7 @@ impl Friction {
     /// kg/m^2... -(1/2) rho P (the integral of C_f over the cell) |v1| / h: the
     /// factor of v1 in f_vl (docs/model.md §3-D 5). Zero past the last cell (a group's
     /// padding).
-    #[inline(always)]
+    #[inline]
     pub fn lineic_factor<T: Real>(&self, cell: usize, speed: T) -> T {
         match self.cells.get(cell) {
             Some(c) => self.cell_factor(c, speed) * c.lineic,
