@@ -25,7 +25,7 @@ use super::params::{GaitLaw, Params};
 mod cells;
 mod in_plane;
 
-use cells::{Cells, Sums, assemble_cells, complete_cells};
+use cells::{Cells, NetLoads, Sums, assemble_cells, complete_cells};
 
 /// Layout of the state vector, declared in [`crate::layout`].
 pub use super::layout::state;
@@ -82,10 +82,15 @@ pub struct Workspace<T: Real = f64> {
     /// The segments' kinematics in the groups of the loops over the loads
     /// ([`Real::Lanes`]); [`Self::cell`] reads one segment's.
     pub cells: Vec<CellKinematics<Lanes<T>>>,
+    /// The same one segment at a time, for the near-plane forms only ([`NearPlane`]:
+    /// its out-of-plane kind holds one cell's first-order part).
+    near_cells: Vec<CellKinematics<T>>,
     pub nodes: Vec<PointKinematics<T>>,
     /// Each group of segments' loads ([`Real::Lanes`]), from the assembly to the net
     /// loads.
     loads: Vec<CellLoads<Lanes<T>>>,
+    /// The same one segment at a time, for the near-plane forms.
+    near_loads: Vec<CellLoads<T>>,
     /// mu r'' - f and d(R J R^T w)/dt - c per cell, N/m and N m/m, of the evaluation
     /// that [`Dynamics::internal_loads`] last swept.
     net_load: Vec<Vec3<T>>,
@@ -110,7 +115,10 @@ impl<T: Real> Workspace<T> {
     /// Segment i's kinematics.
     pub fn cell(&self, i: usize) -> CellKinematics<T> {
         let lanes = <Lanes<T>>::LANES;
-        self.cells[i / lanes].lane(i % lanes)
+        match self.forms {
+            Forms::NearPlane => self.near_cells[i],
+            _ => self.cells[i / lanes].lane(i % lanes),
+        }
     }
 
     pub fn with_cells(n: usize) -> Self {
@@ -118,8 +126,10 @@ impl<T: Real> Workspace<T> {
         Workspace {
             shape: Shape::with_cells(n),
             cells: vec![CellKinematics::default(); n.div_ceil(<Lanes<T>>::LANES)],
+            near_cells: vec![CellKinematics::default(); if T::HAS_FIRST_ORDER { n } else { 0 }],
             nodes: vec![PointKinematics::default(); n + 1],
             loads: vec![CellLoads::default(); n.div_ceil(<Lanes<T>>::LANES)],
+            near_loads: vec![CellLoads::default(); if T::HAS_FIRST_ORDER { n } else { 0 }],
             net_load: vec![z; n],
             spin_load: vec![z; n],
             internal_force: vec![z; n + 1],
@@ -239,6 +249,8 @@ pub struct Dynamics<T: Real = f64> {
     /// The constants of every segment, from `geom`, in the groups of the loops
     /// over the loads.
     sections: Vec<Section<Coef<T>>>,
+    /// The same one segment at a time (the near-plane forms).
+    near_sections: Vec<Section<T::Coef>>,
     pub law: GaitLaw,
     pub time_constant: f64,
     /// g, m/s^2.
@@ -253,6 +265,17 @@ pub struct Dynamics<T: Real = f64> {
     in_plane_forms: bool,
     pub work: Workspace<T>,
 }
+
+/// What the loops over the loads read and write, for groups of L cells: the cells'
+/// kinematics, constants and loads, and the net loads (one per cell).
+struct Storage<'a, T: Real, L: Real> {
+    cells: Cells<'a, L>,
+    loads: &'a mut [CellLoads<L>],
+    net: NetLoads<'a, T>,
+}
+
+/// Which storage a loop takes ([`Dynamics::grouped`] or [`Dynamics::one_by_one`]).
+type Select<T, L> = for<'a> fn(&'a mut Dynamics<T>) -> Storage<'a, T, L>;
 
 /// The weight's constants of the body loads.
 struct BodyLoads {
@@ -491,6 +514,7 @@ impl<T: Real> Dynamics<T> {
             work: Workspace::with_cells(geom.cells),
             friction: Friction::new(&resistance, &geom),
             sections: Section::grouped::<T, T::Lanes>(&sections),
+            near_sections: Section::grouped::<T, T>(&sections),
             resistance,
             law: params.gait.law,
             time_constant: params.gait.time_constant,
@@ -572,7 +596,7 @@ impl<T: Real> Dynamics<T> {
             &head,
             &w.shape,
             water.current,
-            &mut w.cells,
+            (&mut w.cells, &mut w.near_cells),
             &mut w.nodes,
         );
         head
@@ -635,16 +659,22 @@ impl<T: Real> Dynamics<T> {
         let nose = self.nose(&head, &water);
         let system = match forms {
             Forms::InPlane => self.assemble_in_plane(&water, &nose, tail),
-            Forms::NearPlane => self.assemble::<NearPlane>(&water, &nose, tail),
-            Forms::Space => self.assemble::<Space>(&water, &nose, tail),
+            Forms::NearPlane => {
+                self.assemble::<NearPlane, T>(Self::one_by_one, &water, &nose, tail)
+            }
+            Forms::Space => self.assemble::<Space, Lanes<T>>(Self::grouped, &water, &nose, tail),
         };
         let q = solve_spd6(&system.m, &system.b).unwrap_or([T::cst(f64::NAN); 6]);
         let (acc, ang_acc) = (Vec3::new(q[0], q[1], q[2]), Vec3::new(q[3], q[4], q[5]));
         let nose_force = self.nose_force(&nose, acc);
         let [fluid, gravity, kinetic] = match forms {
             Forms::InPlane => self.complete_loads_in_plane(acc, ang_acc, &water),
-            Forms::NearPlane => self.complete_loads::<NearPlane>(acc, ang_acc, &water),
-            Forms::Space => self.complete_loads::<Space>(acc, ang_acc, &water),
+            Forms::NearPlane => {
+                self.complete_loads::<NearPlane, T>(Self::one_by_one, acc, ang_acc, &water)
+            }
+            Forms::Space => {
+                self.complete_loads::<Space, Lanes<T>>(Self::grouped, acc, ang_acc, &water)
+            }
         };
         self.work.tail_force = tail;
         let power_fluid = self.fluid_power(fluid, &water, tail, nose_force);
@@ -697,9 +727,9 @@ impl<T: Real> Dynamics<T> {
     pub fn internal_loads(&mut self) -> T {
         if !Self::NET_LOADS_IN_EVALUATION {
             match self.work.forms {
-                Forms::InPlane => self.net_loads::<InPlane>(),
-                Forms::NearPlane => self.net_loads::<NearPlane>(),
-                Forms::Space => self.net_loads::<Space>(),
+                Forms::InPlane => self.net_loads::<InPlane, Lanes<T>>(Self::grouped),
+                Forms::NearPlane => self.net_loads::<NearPlane, T>(Self::one_by_one),
+                Forms::Space => self.net_loads::<Space, Lanes<T>>(Self::grouped),
             }
         }
         let w = &mut self.work;
@@ -772,28 +802,53 @@ impl<T: Real> Dynamics<T> {
     /// Jeff = J + I_a e1 e1^T, plus M_a1 t1(0) t1(0)^T at the nose.
     /// In the plane ([`InPlane`]) the same sums over the plane's known zeros; its
     /// out-of-plane rows are decoupled ([`Plane::DECOUPLED`]) and take an identity.
-    fn assemble<P: Plane<T> + Plane<Lanes<T>>>(
+    fn assemble<P: Plane<T> + Plane<L>, L>(
         &mut self,
+        storage: Select<T, L>,
         water: &Water<T>,
         nose: &Nose<T>,
         tail: Vec3<T>,
     ) -> System<T>
     where
         T: Scalar3<O<T, P>, I<T, P>, C<T, P>>,
-        Lanes<T>: Scalar3<O<Lanes<T>, P>, I<Lanes<T>, P>, C<Lanes<T>, P>>,
+        L: Group<T> + Scalar3<O<L, P>, I<L, P>, C<L, P>>,
     {
-        let w = &mut self.work;
-        let cells = Cells {
-            kinematics: &w.cells,
-            sections: &self.sections,
-            friction: &self.friction,
-        };
         let body = BodyLoads {
             weight: self.gravity,
             ballast_offset: self.ballast_offset,
         };
-        let sums = assemble_cells::<T, Lanes<T>, P>(&cells, water, &body, &mut w.loads);
+        let Storage { cells, loads, .. } = storage(self);
+        let sums = assemble_cells::<T, L, P>(&cells, water, &body, loads);
         self.finish_system::<P>(sums, nose, tail)
+    }
+
+    /// The loops' storage for the in-plane and general forms: the cells in groups
+    /// ([`Real::Lanes`]).
+    fn grouped(&mut self) -> Storage<'_, T, Lanes<T>> {
+        let w = &mut self.work;
+        Storage {
+            cells: Cells {
+                kinematics: &w.cells,
+                sections: &self.sections,
+                friction: &self.friction,
+            },
+            loads: &mut w.loads,
+            net: (&mut w.net_load, &mut w.spin_load),
+        }
+    }
+
+    /// The loops' storage for the near-plane forms: the cells one at a time.
+    fn one_by_one(&mut self) -> Storage<'_, T, T> {
+        let w = &mut self.work;
+        Storage {
+            cells: Cells {
+                kinematics: &w.near_cells,
+                sections: &self.near_sections,
+                friction: &self.friction,
+            },
+            loads: &mut w.near_loads,
+            net: (&mut w.net_load, &mut w.spin_load),
+        }
     }
 
     /// [`Self::assemble`] in the plane, out of line: inlined into
@@ -802,7 +857,7 @@ impl<T: Real> Dynamics<T> {
     /// inlined.
     #[inline(never)]
     fn assemble_in_plane(&mut self, water: &Water<T>, nose: &Nose<T>, tail: Vec3<T>) -> System<T> {
-        self.assemble::<InPlane>(water, nose, tail)
+        self.assemble::<InPlane, Lanes<T>>(Self::grouped, water, nose, tail)
     }
 
     /// The 6x6 system from its blocks (sums over the segments, before the factor h),
@@ -896,44 +951,36 @@ impl<T: Real> Dynamics<T> {
     /// (without the point loads, added by the caller), P_g, and dKE/dt. In the plane
     /// ([`InPlane`]) the weight's loads are known zeros (`in_plane`: no net weight), so
     /// P_g is zero. With them, the net loads ([`Self::NET_LOADS_IN_EVALUATION`]).
-    fn complete_loads<P: Plane<T> + Plane<Lanes<T>>>(
+    fn complete_loads<P: Plane<T> + Plane<L>, L>(
         &mut self,
+        storage: Select<T, L>,
         acc: Vec3<T>,
         ang_acc: Vec3<T>,
         water: &Water<T>,
     ) -> [T; 3]
     where
-        Lanes<T>: Scalar<O<Lanes<T>, P>, I<Lanes<T>, P>>,
+        L: Group<T> + Scalar<O<L, P>, I<L, P>>,
     {
         let w = &mut self.work;
         (w.accelerations, w.current) = ((acc, ang_acc), water.current);
-        let cells = Cells {
-            kinematics: &w.cells,
-            sections: &self.sections,
-            friction: &self.friction,
-        };
-        let net =
-            Self::NET_LOADS_IN_EVALUATION.then_some((&mut w.net_load[..], &mut w.spin_load[..]));
+        let (accelerations, current) = (w.accelerations, w.current);
+        let Storage { cells, loads, net } = storage(self);
+        let net = Self::NET_LOADS_IN_EVALUATION.then_some(net);
         let [fluid, gravity, kinetic] =
-            complete_cells::<T, Lanes<T>, P>(&cells, &w.loads, w.accelerations, w.current, net);
+            complete_cells::<T, L, P>(&cells, loads, accelerations, current, net);
         let h = self.geom.h;
         [fluid * h, gravity * h, kinetic * h]
     }
 
     /// The net loads of every cell of the last evaluation, into the workspace: its
     /// [`Self::complete_loads`] again, with the same inputs.
-    fn net_loads<P: Plane<T> + Plane<Lanes<T>>>(&mut self)
+    fn net_loads<P: Plane<T> + Plane<L>, L>(&mut self, storage: Select<T, L>)
     where
-        Lanes<T>: Scalar<O<Lanes<T>, P>, I<Lanes<T>, P>>,
+        L: Group<T> + Scalar<O<L, P>, I<L, P>>,
     {
-        let w = &mut self.work;
-        let cells = Cells {
-            kinematics: &w.cells,
-            sections: &self.sections,
-            friction: &self.friction,
-        };
-        let out = Some((&mut w.net_load[..], &mut w.spin_load[..]));
-        complete_cells::<T, Lanes<T>, P>(&cells, &w.loads, w.accelerations, w.current, out);
+        let (accelerations, current) = (self.work.accelerations, self.work.current);
+        let Storage { cells, loads, net } = storage(self);
+        complete_cells::<T, L, P>(&cells, loads, accelerations, current, Some(net));
     }
 
     /// [`Self::complete_loads`] in the plane, out of line (measured).
@@ -944,7 +991,7 @@ impl<T: Real> Dynamics<T> {
         ang_acc: Vec3<T>,
         water: &Water<T>,
     ) -> [T; 3] {
-        self.complete_loads::<InPlane>(acc, ang_acc, water)
+        self.complete_loads::<InPlane, Lanes<T>>(Self::grouped, acc, ang_acc, water)
     }
 
     /// P_f = -[integral (f.(r' - U_c) + c.w) + F_rT.(r'(L) - U_c) + (F_rH + F_vH).(r'(0) - U_c)]
@@ -965,56 +1012,99 @@ impl<T: Real> Dynamics<T> {
 
     /// KE = (1/2) integral (mu |r'|^2 + w . R J R^T w), J, from the last kinematics.
     pub fn kinetic_energy(&self) -> T {
-        match self.work.forms {
-            Forms::InPlane => self.kinetic_energy_in::<InPlane>(),
-            Forms::NearPlane => self.kinetic_energy_in::<NearPlane>(),
-            Forms::Space => self.kinetic_energy_in::<Space>(),
-        }
-    }
-
-    /// [`Self::kinetic_energy`] with the kinds of plane P, over the groups of cells.
-    fn kinetic_energy_in<P: Plane<Lanes<T>>>(&self) -> T
-    where
-        Lanes<T>: Scalar<O<Lanes<T>, P>, I<Lanes<T>, P>>,
-    {
-        let mut e = <Lanes<T>>::zero();
-        for (k, c) in self.work.cells.iter().zip(&self.sections) {
-            let spin = Normal::<Lanes<T>, P>::load(k.w);
-            let inertia = inertia_times(&FrameRef::<Lanes<T>, P>::new(&k.frame), c.j, spin);
-            e = e + k.point.vel.norm_squared() * c.mu + spin.dot_with(inertia);
-        }
-        e.total() * (0.5 * self.geom.h)
+        let (g, near) = (self.grouped_cells(), self.cells_one_by_one());
+        let e = match self.work.forms {
+            Forms::InPlane => kinetic_energy_of::<T, _, InPlane>(&g),
+            Forms::NearPlane => kinetic_energy_of::<T, _, NearPlane>(&near),
+            Forms::Space => kinetic_energy_of::<T, _, Space>(&g),
+        };
+        e * (0.5 * self.geom.h)
     }
 
     /// The linear impulse integral (mu r' + p) dX and the angular impulse about the
     /// world origin, integral [r x (mu r' + p) + R J R^T w + I_a w1 t1] dX
     /// (docs/model.md §3-D 9.3), world frame, from the last kinematics.
     pub fn impulse(&self, head: &HeadState<T>) -> (Vec3<T>, Vec3<T>) {
-        let zero = Vec3::<Lanes<T>>::zero();
-        let (mut p, mut l) = (zero, zero);
-        for (k, c) in self.work.cells.iter().zip(&self.sections) {
-            let r = &k.frame;
-            let fluid = r.mul_vec(Vec3::new(<Lanes<T>>::zero(), k.v.y * c.ma2, k.v.z * c.ma3));
-            let local = k.point.vel.scale_coef(c.mu) + fluid;
-            p = p + local;
-            let frame = FrameRef::<Lanes<T>, Space>::new(r);
-            let spin = inertia_times(&frame, c.j, Stores::load(k.w));
-            let spin = spin.store() + r.c[0].scale(k.spin.x * c.ia);
-            l = l + k.point.d.cross(local) + spin;
-        }
-        let total = |v: Vec3<Lanes<T>>| Vec3::new(v.x.total(), v.y.total(), v.z.total());
+        let (p, l) = match self.work.forms {
+            Forms::NearPlane => impulse_of(&self.cells_one_by_one()),
+            _ => impulse_of(&self.grouped_cells()),
+        };
         let h = self.geom.h;
-        let (p, l) = (head.to_world(total(p) * h), head.to_world(total(l) * h));
+        let (p, l) = (head.to_world(p * h), head.to_world(l * h));
         (p, head.r0.cross(p) + l)
     }
 
     /// Centre of mass relative to r0, world frame, m, from the last kinematics.
     pub fn centre_of_mass_offset(&self, head: &HeadState<T>) -> Vec3<T> {
-        let mut s = Vec3::<Lanes<T>>::zero();
-        for (k, c) in self.work.cells.iter().zip(&self.sections) {
-            s = s + k.point.d.scale_coef(c.mu);
-        }
-        let s = Vec3::new(s.x.total(), s.y.total(), s.z.total());
+        let s = match self.work.forms {
+            Forms::NearPlane => mass_moment_of(&self.cells_one_by_one()),
+            _ => mass_moment_of(&self.grouped_cells()),
+        };
         head.to_world(s * (self.geom.h / self.geom.mass))
     }
+
+    /// The cells in groups, as the in-plane and general forms keep them.
+    fn grouped_cells(&self) -> Cells<'_, Lanes<T>> {
+        Cells {
+            kinematics: &self.work.cells,
+            sections: &self.sections,
+            friction: &self.friction,
+        }
+    }
+
+    /// The cells one at a time, as the near-plane forms keep them.
+    fn cells_one_by_one(&self) -> Cells<'_, T> {
+        Cells {
+            kinematics: &self.work.near_cells,
+            sections: &self.near_sections,
+            friction: &self.friction,
+        }
+    }
+}
+
+/// The sum over the cells of mu |r'|^2 + w . R J R^T w, with the kinds of plane P,
+/// J/m.
+fn kinetic_energy_of<T: Real, L, P: Plane<L>>(cells: &Cells<'_, L>) -> T
+where
+    L: Group<T> + Scalar<O<L, P>, I<L, P>>,
+{
+    let mut e = L::zero();
+    for (k, c) in cells.kinematics.iter().zip(cells.sections) {
+        let spin = Normal::<L, P>::load(k.w);
+        let inertia = inertia_times(&FrameRef::<L, P>::new(&k.frame), c.j, spin);
+        e = e + k.point.vel.norm_squared() * c.mu + spin.dot_with(inertia);
+    }
+    e.total()
+}
+
+/// The sums over the cells of mu r' + p and of r x (mu r' + p) + R J R^T w + I_a w1 t1
+/// (head-frame components, about r0), kg m/s/m and kg m^2/s/m.
+fn impulse_of<T: Real, L: Group<T>>(cells: &Cells<'_, L>) -> (Vec3<T>, Vec3<T>) {
+    let zero = Vec3::<L>::zero();
+    let (mut p, mut l) = (zero, zero);
+    for (k, c) in cells.kinematics.iter().zip(cells.sections) {
+        let r = &k.frame;
+        let fluid = r.mul_vec(Vec3::new(L::zero(), k.v.y * c.ma2, k.v.z * c.ma3));
+        let local = k.point.vel.scale_coef(c.mu) + fluid;
+        p = p + local;
+        let frame = FrameRef::<L, Space>::new(r);
+        let spin = inertia_times(&frame, c.j, Stores::load(k.w));
+        let spin = spin.store() + r.c[0].scale(k.spin.x * c.ia);
+        l = l + k.point.d.cross(local) + spin;
+    }
+    (total(p), total(l))
+}
+
+/// The sum over the cells of mu (r - r0), head-frame components, kg m/m.
+fn mass_moment_of<T: Real, L: Group<T>>(cells: &Cells<'_, L>) -> Vec3<T> {
+    let mut s = Vec3::<L>::zero();
+    for (k, c) in cells.kinematics.iter().zip(cells.sections) {
+        s = s + k.point.d.scale_coef(c.mu);
+    }
+    total(s)
+}
+
+/// The sum of the lanes of each component.
+fn total<T: Real, L: Group<T>>(v: Vec3<L>) -> Vec3<T> {
+    Vec3::new(v.x.total(), v.y.total(), v.z.total())
 }

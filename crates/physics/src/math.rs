@@ -198,7 +198,7 @@ impl Real for f64 {
 /// plain evaluation's up to the rounding of num-dual's division (a times 1/b).
 impl Real for Dual64 {
     type Coef = f64;
-    type Lanes = Dual64;
+    type Lanes = lanes::DualLanes;
     const HAS_FIRST_ORDER: bool = true;
     #[inline]
     fn coef(x: f64) -> f64 {

@@ -235,11 +235,13 @@ fn total_tensor<T: Real, L: Group<T> + Kind<L>, Off: Kind<L>, Z>(
 
 #[cfg(test)]
 mod tests {
-    use num_dual::Dual64;
-
-    use super::super::{Dynamics, State, state};
+    use super::super::{BodyLoads, CellLoads, Dynamics, Section, State, Sym3};
+    use super::{Cells, Sums, assemble_cells, complete_cells};
     use crate::gait::N_FILTERS;
-    use crate::math::Real;
+    use crate::kinematics::CellKinematics;
+    use crate::math::Vec3;
+    use crate::math::known::Space;
+    use crate::math::lanes::Lanes;
     use crate::params::{GaitInputs, Params};
     use crate::swimmer::Swimmer;
 
@@ -257,40 +259,122 @@ mod tests {
         (params, *swimmer.state(), inputs.to_array())
     }
 
-    /// The state derivative, the powers and the swept internal loads' power of one
-    /// evaluation over T.
-    fn evaluate<T: Real>(params: &Params, y: &State, u: &[f64; N_FILTERS]) -> Vec<f64> {
-        let mut dynamics = Dynamics::<T>::new(params);
-        let (y, u) = (y.map(T::cst), u.map(T::cst));
-        let mut dy = [T::zero(); state::LEN];
-        let e = dynamics.evaluate(&y, &u, &mut dy);
-        let swept = dynamics.internal_loads();
-        let head = Dynamics::head_state(&y);
-        let (p, l) = dynamics.impulse(&head);
-        let mut all: Vec<T> = dy.to_vec();
-        all.extend([e.power_fluid, e.power_gravity, e.kinetic_energy_rate, swept]);
-        all.extend([dynamics.kinetic_energy(), p.x, p.y, l.z]);
-        all.into_iter().map(T::re).collect()
+    fn sums_numbers(s: &Sums<f64>) -> Vec<f64> {
+        let sym = |t: &Sym3<f64, f64, f64>| [t.xx, t.yx, t.yy, t.zx, t.zy, t.zz];
+        let mut v: Vec<f64> = sym(&s.lin).into_iter().chain(sym(&s.ang)).collect();
+        for w in s.cross_block.iter().chain([&s.b_lin, &s.b_ang]) {
+            v.extend(w.to_array());
+        }
+        v
+    }
+
+    fn loads_numbers(l: &CellLoads<f64>) -> Vec<f64> {
+        [
+            l.fluid_force,
+            l.fluid_couple,
+            l.body_force,
+            l.body_couple,
+            l.spin_momentum,
+        ]
+        .iter()
+        .flat_map(|v| v.to_array())
+        .collect()
+    }
+
+    fn assert_close(what: &str, a: &[f64], b: &[f64]) {
+        let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        assert!(scale > 0.0, "{what}: all zero");
+        for (k, (x, y)) in a.iter().zip(b).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-13 * scale,
+                "{what}[{k}]: {x} in pairs, {y} one by one"
+            );
+        }
     }
 
     #[test]
-    fn two_cells_a_pass_give_one_cell_a_pass_to_round_off_for_any_number_of_cells() {
-        // f64 takes the cells two by two (an odd N pads its last pair), dual numbers one
-        // by one: the same sums in another order. A padding that added anything, or a
-        // lane read from the wrong cell, would move the loads by a cell's share.
+    fn the_loops_give_in_pairs_of_cells_what_they_give_one_cell_at_a_time() {
+        // Each cell's loads are the same bits in its lane as alone (each lane rounds
+        // as the scalar); the sums over the cells only associate otherwise. An odd N
+        // pads its last pair: a padding that added anything, or a lane read from the
+        // wrong cell, would move the sums by a cell's share.
         for cells in [9, 10, 101] {
             let (params, y, u) = helix_point(cells);
-            let (pairs, singles) = (
-                evaluate::<f64>(&params, &y, &u),
-                evaluate::<Dual64>(&params, &y, &u),
-            );
-            let scale = singles.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            for (k, (a, b)) in pairs.iter().zip(&singles).enumerate() {
-                assert!(
-                    (a - b).abs() <= 1e-12 * scale,
-                    "N = {cells}, value {k}: {a} in pairs, {b} one by one"
+            let mut dynamics = Dynamics::<f64>::new(&params);
+            let mut dy = [0.0; crate::layout::state::LEN];
+            dynamics.evaluate(&y, &u, &mut dy);
+            let head = Dynamics::head_state(&y);
+            let water = Dynamics::water(&head, &y);
+            let body = BodyLoads {
+                weight: dynamics.gravity,
+                ballast_offset: dynamics.ballast_offset,
+            };
+            let geom = &dynamics.geom;
+            let sections = Section::all(geom, &dynamics.resistance);
+            let alone: Vec<CellKinematics<f64>> =
+                (0..cells).map(|i| dynamics.work.cell(i)).collect();
+            let one_by_one = Cells {
+                kinematics: &alone,
+                sections: &Section::grouped::<f64, f64>(&sections),
+                friction: &dynamics.friction,
+            };
+            let pairs = Cells {
+                kinematics: &dynamics.work.cells,
+                sections: &dynamics.sections,
+                friction: &dynamics.friction,
+            };
+            let mut loads_alone = vec![CellLoads::<f64>::default(); cells];
+            let mut loads_pairs = vec![CellLoads::<Lanes>::default(); cells.div_ceil(2)];
+            let s1 =
+                assemble_cells::<f64, f64, Space>(&one_by_one, &water, &body, &mut loads_alone);
+            let s2 = assemble_cells::<f64, Lanes, Space>(&pairs, &water, &body, &mut loads_pairs);
+            let what = format!("N = {cells}, sums");
+            assert_close(&what, &sums_numbers(&s2), &sums_numbers(&s1));
+            for (i, alone) in loads_alone.iter().enumerate() {
+                let paired = pairs_lane(&loads_pairs[i / 2], i % 2);
+                assert_eq!(
+                    loads_numbers(&paired),
+                    loads_numbers(alone),
+                    "N = {cells}, cell {i}"
                 );
             }
+            let (acc, ang_acc) = (Vec3::new(0.3, -0.1, 0.05), Vec3::new(0.2, 0.7, -0.4));
+            let z = Vec3::zero();
+            let (mut n1, mut m1, mut n2, mut m2) = (
+                vec![z; cells],
+                vec![z; cells],
+                vec![z; cells],
+                vec![z; cells],
+            );
+            let p1 = complete_cells::<f64, f64, Space>(
+                &one_by_one,
+                &loads_alone,
+                (acc, ang_acc),
+                water.current,
+                Some((&mut n1, &mut m1)),
+            );
+            let p2 = complete_cells::<f64, Lanes, Space>(
+                &pairs,
+                &loads_pairs,
+                (acc, ang_acc),
+                water.current,
+                Some((&mut n2, &mut m2)),
+            );
+            assert_close(&format!("N = {cells}, powers"), &p2, &p1);
+            assert_eq!((n1, m1), (n2, m2), "N = {cells}: net loads");
+        }
+    }
+
+    /// Lane l of a pair's loads.
+    fn pairs_lane(l: &CellLoads<Lanes>, lane: usize) -> CellLoads<f64> {
+        use crate::math::lanes::Group;
+        let v = |v: Vec3<Lanes>| Vec3::new(v.x.lane(lane), v.y.lane(lane), v.z.lane(lane));
+        CellLoads {
+            fluid_force: v(l.fluid_force),
+            fluid_couple: v(l.fluid_couple),
+            body_force: v(l.body_force),
+            body_couple: v(l.body_couple),
+            spin_momentum: v(l.spin_momentum),
         }
     }
 }

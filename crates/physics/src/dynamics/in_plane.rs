@@ -177,6 +177,11 @@ mod tests {
 
     /// Two dual evaluations equal as numbers, values and first-order parts.
     fn assert_same_parts(name: &str, a: &Evaluated, b: &Evaluated) {
+        compare_parts(name, a, b, assert_same);
+    }
+
+    /// Both parts of two dual evaluations compared by `same`.
+    fn compare_parts(name: &str, a: &Evaluated, b: &Evaluated, same: fn(&str, &[f64], &[f64])) {
         for part in [|d: Dual64| d.re, |d: Dual64| d.eps] {
             let numbers = |v: &[Dual64]| v.iter().map(|d| part(*d)).collect::<Vec<f64>>();
             let vectors = |v: &[Vec3<Dual64>]| {
@@ -185,11 +190,28 @@ mod tests {
                     .map(part)
                     .collect::<Vec<f64>>()
             };
-            assert_same(name, &numbers(&a.0), &numbers(&b.0));
+            same(name, &numbers(&a.0), &numbers(&b.0));
             let (ea, eb) = (evaluation_numbers(&a.1), evaluation_numbers(&b.1));
-            assert_same(name, &numbers(&ea), &numbers(&eb));
-            assert_same(name, &vectors(&a.2), &vectors(&b.2));
+            same(name, &numbers(&ea), &numbers(&eb));
+            same(name, &vectors(&a.2), &vectors(&b.2));
         }
+    }
+
+    /// Equal to round-off: within 1e-12 of the largest of either, with at least six
+    /// that are not zero.
+    fn assert_close(what: &str, a: &[f64], b: &[f64]) {
+        assert_eq!(a.len(), b.len());
+        let scale = a.iter().chain(b).fold(0.0f64, |m, x| m.max(x.abs()));
+        for (i, (x, y)) in a.iter().zip(b).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-12 * scale,
+                "{what}[{i}]: near the plane {x:e}, general {y:e}"
+            );
+        }
+        assert!(
+            a.iter().filter(|x| **x != 0.0).count() > 5,
+            "{what}: all but a few zero"
+        );
     }
 
     fn evaluation_numbers<T: Real>(e: &Evaluation<T>) -> Vec<T> {
@@ -278,10 +300,13 @@ mod tests {
 
     /// A seed out of the plane at a planar state (every state and every input
     /// seeded: a Jacobian-vector product's dense direction) takes the near-plane
-    /// forms, which give the general forms' values and first-order parts as numbers:
-    /// the first-order parts out of the plane of a product of two are zero in both.
+    /// forms, which give the general forms' values and first-order parts to round-off:
+    /// the first-order parts out of the plane of a product of two are zero in both,
+    /// and the sums over the cells differ in order only (the general forms take their
+    /// cells two at a time, the near-plane ones one at a time: docs/model.md, "Cells in
+    /// lanes").
     #[test]
-    fn a_dense_seed_at_a_planar_state_takes_the_near_plane_forms_to_the_bit() {
+    fn a_dense_seed_at_a_planar_state_takes_the_near_plane_forms_to_round_off() {
         for (name, params, y, u) in planar_points() {
             let yd: State<Dual64> =
                 std::array::from_fn(|i| Dual64::new(y[i], 0.3 + 0.01 * i as f64));
@@ -307,7 +332,7 @@ mod tests {
                 "{name}: the shape too"
             );
             let near_plane = (dy, e, read_after(&mut dynamics, &yd));
-            assert_same_parts(name, &near_plane, &general);
+            compare_parts(name, &near_plane, &general, assert_close);
         }
     }
 

@@ -107,8 +107,9 @@ fn node_kinematics<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
 }
 
 /// Head-frame kinematics of every node and segment; `current` is U_c in head
-/// components. The segments' go into `cells` in groups of `L::LANES` ([`Group`]),
-/// the last padded with segments at rest. [`Forms::InPlane`]: the shape is planar
+/// components. The segments' go into `cells.0` in groups ([`Real::Lanes`]), the last
+/// group padded with the last segment again, or for the near-plane forms into
+/// `cells.1` one at a time (their out-of-plane kind holds one cell's first-order part). [`Forms::InPlane`]: the shape is planar
 /// ([`Shape::is_planar`]) and the head moves in that plane (v0 and the current with no
 /// third head-frame component, w0 along e3), so that every node and segment stays in
 /// the plane and every spin lies along e3: the same formulas with those components
@@ -119,7 +120,7 @@ pub fn body_kinematics<T: Real>(
     head: &HeadState<T>,
     shape: &Shape<T>,
     current: Vec3<T>,
-    cells: &mut [CellKinematics<T::Lanes>],
+    (cells, near_cells): (&mut [CellKinematics<T::Lanes>], &mut [CellKinematics<T>]),
     nodes: &mut [PointKinematics<T>],
 ) {
     type L<T> = <T as Real>::Lanes;
@@ -128,7 +129,7 @@ pub fn body_kinematics<T: Real>(
             body_kinematics_in::<T, L<T>, InPlane>(head, shape, current, cells, nodes)
         }
         Forms::NearPlane => {
-            body_kinematics_in::<T, L<T>, NearPlane>(head, shape, current, cells, nodes)
+            body_kinematics_in::<T, T, NearPlane>(head, shape, current, near_cells, nodes)
         }
         Forms::Space => body_kinematics_in::<T, L<T>, Space>(head, shape, current, cells, nodes),
     }

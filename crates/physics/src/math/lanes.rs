@@ -11,6 +11,7 @@
 //! are added in order at the end ([`Group::total`]).
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
+use num_dual::Dual64;
 use wide::f64x2;
 
 use super::Real;
@@ -19,7 +20,8 @@ use super::known::{Eps, One, Zero};
 /// Cells per pass of a per-cell loop over f64.
 pub const LANES: usize = 2;
 
-/// One quantity of [`LANES`] consecutive cells, lane l the cell l of the group.
+/// One quantity of [`LANES`] consecutive cells, lane l the cell l of the group: f64's
+/// lanes.
 #[derive(Clone, Copy, Debug)]
 pub struct Lanes(f64x2);
 
@@ -305,6 +307,302 @@ impl Real for Lanes {
     }
 }
 
+/// Dual numbers' lanes: [`LANES`] consecutive cells' values and first-order parts,
+/// each lane rounded as num-dual rounds a `Dual64` (the same products and sums in the
+/// same order), so a lane is the dual number of its cell, bit for bit.
+#[derive(Clone, Copy, Debug)]
+pub struct DualLanes {
+    re: f64x2,
+    eps: f64x2,
+}
+
+impl DualLanes {
+    #[inline]
+    fn new(re: f64x2, eps: f64x2) -> Self {
+        DualLanes { re, eps }
+    }
+
+    /// The dual function f lane by lane.
+    #[inline]
+    fn map(self, f: impl Fn(Dual64) -> Dual64) -> Self {
+        <Self as Group<Dual64>>::gather(|l| f(self.dual(l)))
+    }
+
+    /// Lane l as a dual number.
+    #[inline]
+    fn dual(self, l: usize) -> Dual64 {
+        <Self as Group<Dual64>>::lane(self, l)
+    }
+
+    /// The dual function f of two arguments lane by lane.
+    #[inline]
+    fn zip(self, o: Self, f: impl Fn(Dual64, Dual64) -> Dual64) -> Self {
+        <Self as Group<Dual64>>::gather(|l| f(self.dual(l), o.dual(l)))
+    }
+
+    #[inline]
+    fn all(self, f: impl Fn(Dual64) -> bool) -> bool {
+        (0..LANES).all(|l| f(self.dual(l)))
+    }
+}
+
+impl Group<Dual64> for DualLanes {
+    const LANES: usize = LANES;
+    #[inline]
+    fn gather(mut f: impl FnMut(usize) -> Dual64) -> DualLanes {
+        let (a, b) = (f(0), f(1));
+        DualLanes::new(
+            f64x2::from_array([a.re, b.re]),
+            f64x2::from_array([a.eps, b.eps]),
+        )
+    }
+    #[inline]
+    fn gather_coef(f: impl FnMut(usize) -> f64) -> Lanes {
+        <Lanes as Group<f64>>::gather(f)
+    }
+    #[inline]
+    fn lane(self, l: usize) -> Dual64 {
+        Dual64::new(self.re.to_array()[l], self.eps.to_array()[l])
+    }
+    #[inline]
+    fn total(self) -> Dual64 {
+        let lane = |l| <Self as Group<Dual64>>::lane(self, l);
+        lane(0) + lane(1)
+    }
+}
+
+impl Add for DualLanes {
+    type Output = DualLanes;
+    #[inline]
+    fn add(self, o: DualLanes) -> DualLanes {
+        DualLanes::new(self.re + o.re, self.eps + o.eps)
+    }
+}
+
+impl Sub for DualLanes {
+    type Output = DualLanes;
+    #[inline]
+    fn sub(self, o: DualLanes) -> DualLanes {
+        DualLanes::new(self.re - o.re, self.eps - o.eps)
+    }
+}
+
+/// num-dual's product rule: (a b, a' b + b' a).
+impl Mul for DualLanes {
+    type Output = DualLanes;
+    #[inline]
+    fn mul(self, o: DualLanes) -> DualLanes {
+        DualLanes::new(self.re * o.re, self.eps * o.re + o.eps * self.re)
+    }
+}
+
+/// num-dual's quotient rule: with i = 1 / b, (a i, (a' b - b' a) i i).
+impl Div for DualLanes {
+    type Output = DualLanes;
+    #[inline]
+    fn div(self, o: DualLanes) -> DualLanes {
+        let inv = f64x2::splat(1.0) / o.re;
+        DualLanes::new(
+            self.re * inv,
+            (self.eps * o.re - o.eps * self.re) * inv * inv,
+        )
+    }
+}
+
+impl Neg for DualLanes {
+    type Output = DualLanes;
+    #[inline]
+    fn neg(self) -> DualLanes {
+        DualLanes::new(-self.re, -self.eps)
+    }
+}
+
+/// A cell constant (one per lane): as `Dual64` by an f64.
+macro_rules! dual_lanes_by_constant {
+    ($k:ty, $lanes:expr) => {
+        impl Mul<$k> for DualLanes {
+            type Output = DualLanes;
+            #[inline]
+            fn mul(self, k: $k) -> DualLanes {
+                let k = $lanes(k);
+                DualLanes::new(self.re * k, self.eps * k)
+            }
+        }
+
+        impl Div<$k> for DualLanes {
+            type Output = DualLanes;
+            #[inline]
+            fn div(self, k: $k) -> DualLanes {
+                let k = $lanes(k);
+                DualLanes::new(self.re / k, self.eps / k)
+            }
+        }
+
+        impl Add<$k> for DualLanes {
+            type Output = DualLanes;
+            #[inline]
+            fn add(self, k: $k) -> DualLanes {
+                DualLanes::new(self.re + $lanes(k), self.eps)
+            }
+        }
+
+        impl Sub<$k> for DualLanes {
+            type Output = DualLanes;
+            #[inline]
+            fn sub(self, k: $k) -> DualLanes {
+                DualLanes::new(self.re - $lanes(k), self.eps)
+            }
+        }
+    };
+}
+
+dual_lanes_by_constant!(f64, f64x2::splat);
+dual_lanes_by_constant!(Lanes, |k: Lanes| k.0);
+
+impl Add<Zero> for DualLanes {
+    type Output = DualLanes;
+    #[inline]
+    fn add(self, _: Zero) -> DualLanes {
+        self
+    }
+}
+
+impl Sub<Zero> for DualLanes {
+    type Output = DualLanes;
+    #[inline]
+    fn sub(self, _: Zero) -> DualLanes {
+        self
+    }
+}
+
+impl Mul<Zero> for DualLanes {
+    type Output = Zero;
+    #[inline]
+    fn mul(self, _: Zero) -> Zero {
+        Zero
+    }
+}
+
+impl Mul<One> for DualLanes {
+    type Output = DualLanes;
+    #[inline]
+    fn mul(self, _: One) -> DualLanes {
+        self
+    }
+}
+
+/// The near-plane forms take their cells one at a time (an [`Eps`] holds one cell's
+/// first-order part), so dual lanes never meet it; these complete their kinds as
+/// `Dual64`'s do, from the first lane where one value is wanted.
+impl Mul<Eps> for DualLanes {
+    type Output = Eps;
+    #[inline]
+    fn mul(self, e: Eps) -> Eps {
+        Eps(self.re() * e.0)
+    }
+}
+
+impl Add<Eps> for DualLanes {
+    type Output = DualLanes;
+    #[inline]
+    fn add(self, e: Eps) -> DualLanes {
+        DualLanes::new(self.re, self.eps + f64x2::splat(e.0))
+    }
+}
+
+impl Sub<Eps> for DualLanes {
+    type Output = DualLanes;
+    #[inline]
+    fn sub(self, e: Eps) -> DualLanes {
+        DualLanes::new(self.re, self.eps - f64x2::splat(e.0))
+    }
+}
+
+/// The arithmetic above in both lanes at once; every function through `Dual64`'s own,
+/// lane by lane.
+impl Real for DualLanes {
+    type Coef = Lanes;
+    type Lanes = DualLanes;
+    const HAS_FIRST_ORDER: bool = true;
+    #[inline]
+    fn coef(x: f64) -> Lanes {
+        Lanes::splat(x)
+    }
+    #[inline]
+    fn from_coef(c: Lanes) -> DualLanes {
+        DualLanes::new(c.0, f64x2::ZERO)
+    }
+    /// The first lane's, where every lane must hold it (see [`Lanes::common`]).
+    #[inline]
+    fn first_order(self) -> f64 {
+        Lanes(self.eps).common()
+    }
+    #[inline]
+    fn infinitesimal(e: f64) -> Self {
+        DualLanes::new(f64x2::ZERO, f64x2::splat(e))
+    }
+    #[inline]
+    fn cst(x: f64) -> Self {
+        DualLanes::new(f64x2::splat(x), f64x2::ZERO)
+    }
+    #[inline]
+    fn re(self) -> f64 {
+        Lanes(self.re).common()
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        self.map(<Dual64 as Real>::sqrt)
+    }
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        (
+            self.map(|x| Real::sin_cos(x).0),
+            self.map(|x| Real::sin_cos(x).1),
+        )
+    }
+    #[inline]
+    fn exp(self) -> Self {
+        self.map(Real::exp)
+    }
+    #[inline]
+    fn powf(self, p: f64) -> Self {
+        self.map(|x| Real::powf(x, p))
+    }
+    #[inline]
+    fn four_fifths_power(self) -> Self {
+        self.map(<Dual64 as Real>::four_fifths_power)
+    }
+    #[inline]
+    fn is_finite(self) -> bool {
+        self.all(Real::is_finite)
+    }
+    #[inline]
+    fn is_zero(self) -> bool {
+        self.all(Real::is_zero)
+    }
+    #[inline]
+    fn atan2(self, x: Self) -> Self {
+        self.zip(x, Real::atan2)
+    }
+    #[inline]
+    fn asin(self) -> Self {
+        self.map(Real::asin)
+    }
+    #[inline]
+    fn hypot(self, o: Self) -> Self {
+        self.zip(o, Real::hypot)
+    }
+    /// `Dual64`'s |x| lane by lane: -x where the value is below zero.
+    #[inline]
+    fn abs(self) -> Self {
+        let below = self.re.simd_lt(f64x2::ZERO);
+        DualLanes::new(
+            below.select(-self.re, self.re),
+            below.select(-self.eps, self.eps),
+        )
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -335,5 +633,37 @@ mod tests {
         assert_eq!(Group::<f64>::total(x), a + b);
         let scaled = Group::<f64>::each(x, |l, v: f64| v * l as f64);
         assert_eq!(Group::<f64>::lane(scaled, 1), b);
+    }
+
+    #[test]
+    fn each_dual_lane_is_rounded_as_num_dual() {
+        let (a, b) = (Dual64::new(0.1, -2.3), Dual64::new(-3.7e-5, 0.7));
+        let (c, d) = (Dual64::new(7.3, 1.0 / 3.0), Dual64::new(1.0 / 3.0, -5.1));
+        let pair = |p: Dual64, q: Dual64| <DualLanes as Group<Dual64>>::gather(|l| [p, q][l]);
+        let (x, y) = (pair(a, b), pair(c, d));
+        let bits = |v: DualLanes| {
+            (0..LANES)
+                .map(|l| {
+                    let d = v.dual(l);
+                    (d.re.to_bits(), d.eps.to_bits())
+                })
+                .collect::<Vec<_>>()
+        };
+        let scalar = |f: fn(Dual64, Dual64) -> Dual64| {
+            [f(a, c), f(b, d)]
+                .map(|d| (d.re.to_bits(), d.eps.to_bits()))
+                .to_vec()
+        };
+        assert_eq!(bits(x + y), scalar(|p, q| p + q));
+        assert_eq!(bits(x - y), scalar(|p, q| p - q));
+        assert_eq!(bits(x * y), scalar(|p, q| p * q));
+        assert_eq!(bits(x / y), scalar(|p, q| p / q));
+        assert_eq!(bits(x * 0.3 + 1.5), scalar(|p, _| p * 0.3 + 1.5));
+        let k = <Lanes as Group<f64>>::gather(|l| [2.5, -0.75][l]);
+        let by_cell = [a * 2.5 - 4.0, b * -0.75 - 4.0].map(|d| (d.re.to_bits(), d.eps.to_bits()));
+        assert_eq!(bits(x * k - 4.0), by_cell.to_vec());
+        assert_eq!(bits((x * x).sqrt()), scalar(|p, _| Real::sqrt(p * p)));
+        assert_eq!(bits(x.abs()), scalar(|p, _| Real::abs(p)));
+        assert_eq!(Group::<Dual64>::total(x), a + b);
     }
 }
