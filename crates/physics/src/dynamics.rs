@@ -82,14 +82,14 @@ pub struct Workspace<T: Real = f64> {
     /// The segments' kinematics in the groups of the loops over the loads
     /// ([`Real::Lanes`]); [`Self::cell`] reads one segment's.
     pub cells: Vec<CellKinematics<Lanes<T>>>,
-    /// The same one segment at a time, for the near-plane forms only ([`NearPlane`]:
-    /// its out-of-plane kind holds one cell's first-order part).
+    /// The same one segment at a time, for the dual numbers' evaluations that do not
+    /// keep them in pairs ([`Dynamics::pairs_for`]).
     near_cells: Vec<CellKinematics<T>>,
     pub nodes: Vec<PointKinematics<T>>,
     /// Each group of segments' loads ([`Real::Lanes`]), from the assembly to the net
     /// loads.
     loads: Vec<CellLoads<Lanes<T>>>,
-    /// The same one segment at a time, for the near-plane forms.
+    /// The same one segment at a time, with `near_cells`.
     near_loads: Vec<CellLoads<T>>,
     /// mu r'' - f and d(R J R^T w)/dt - c per cell, N/m and N m/m, of the evaluation
     /// that [`Dynamics::internal_loads`] last swept.
@@ -105,6 +105,9 @@ pub struct Workspace<T: Real = f64> {
     /// (m/s), from which the sweep takes the net loads.
     accelerations: (Vec3<T>, Vec3<T>),
     current: Vec3<T>,
+    /// Whether this evaluation keeps its cells in pairs (`cells`, `loads`) or one at a
+    /// time (`near_cells`, `near_loads`): [`Dynamics::pairs_for`].
+    paired: bool,
     /// The kinds of the kinematics above: of a body that stays in its plane
     /// (`in_plane`: every w along e3), of the tangent of such a body out of it
     /// ([`NearPlane`]: every value out of the plane is zero), or general.
@@ -115,9 +118,10 @@ impl<T: Real> Workspace<T> {
     /// Segment i's kinematics.
     pub fn cell(&self, i: usize) -> CellKinematics<T> {
         let lanes = <Lanes<T>>::LANES;
-        match self.forms {
-            Forms::NearPlane => self.near_cells[i],
-            _ => self.cells[i / lanes].lane(i % lanes),
+        if self.paired {
+            self.cells[i / lanes].lane(i % lanes)
+        } else {
+            self.near_cells[i]
         }
     }
 
@@ -137,6 +141,7 @@ impl<T: Real> Workspace<T> {
             tail_force: z,
             accelerations: (z, z),
             current: z,
+            paired: true,
             forms: Forms::Space,
         }
     }
@@ -249,7 +254,7 @@ pub struct Dynamics<T: Real = f64> {
     /// The constants of every segment, from `geom`, in the groups of the loops
     /// over the loads.
     sections: Vec<Section<Coef<T>>>,
-    /// The same one segment at a time (the near-plane forms).
+    /// The same one segment at a time, with `Workspace::near_cells`.
     near_sections: Vec<Section<T::Coef>>,
     pub law: GaitLaw,
     pub time_constant: f64,
@@ -590,9 +595,9 @@ impl<T: Real> Dynamics<T> {
         let water = Self::water(&head, y);
         let forms = self.forms_for(head.v0_head, head.w0_head, &water);
         let w = &mut self.work;
-        w.forms = forms;
+        (w.forms, w.paired) = (forms, Self::pairs_for(forms));
         body_kinematics(
-            forms,
+            (forms, w.paired),
             &head,
             &w.shape,
             water.current,
@@ -657,24 +662,27 @@ impl<T: Real> Dynamics<T> {
         let forms = self.work.forms;
         let tail = self.tail_load(&water);
         let nose = self.nose(&head, &water);
-        let system = match forms {
-            Forms::InPlane => self.assemble_in_plane(&water, &nose, tail),
-            Forms::NearPlane => {
+        let system = match (forms, self.work.paired) {
+            (Forms::InPlane, true) => self.assemble_in_plane(&water, &nose, tail),
+            (Forms::InPlane, false) => {
+                self.assemble::<InPlane, T>(Self::one_by_one, &water, &nose, tail)
+            }
+            (Forms::NearPlane, _) => {
                 self.assemble::<NearPlane, T>(Self::one_by_one, &water, &nose, tail)
             }
-            Forms::Space => self.assemble::<Space, Lanes<T>>(Self::grouped, &water, &nose, tail),
+            (Forms::Space, _) => {
+                self.assemble::<Space, Lanes<T>>(Self::grouped, &water, &nose, tail)
+            }
         };
         let q = solve_spd6(&system.m, &system.b).unwrap_or([T::cst(f64::NAN); 6]);
         let (acc, ang_acc) = (Vec3::new(q[0], q[1], q[2]), Vec3::new(q[3], q[4], q[5]));
         let nose_force = self.nose_force(&nose, acc);
-        let [fluid, gravity, kinetic] = match forms {
-            Forms::InPlane => self.complete_loads_in_plane(acc, ang_acc, &water),
-            Forms::NearPlane => {
-                self.complete_loads::<NearPlane, T>(Self::one_by_one, acc, ang_acc, &water)
-            }
-            Forms::Space => {
-                self.complete_loads::<Space, Lanes<T>>(Self::grouped, acc, ang_acc, &water)
-            }
+        let (g, one) = (Self::grouped, Self::one_by_one);
+        let [fluid, gravity, kinetic] = match (forms, self.work.paired) {
+            (Forms::InPlane, true) => self.complete_loads_in_plane(acc, ang_acc, &water),
+            (Forms::InPlane, false) => self.complete_loads::<InPlane, T>(one, acc, ang_acc, &water),
+            (Forms::NearPlane, _) => self.complete_loads::<NearPlane, T>(one, acc, ang_acc, &water),
+            (Forms::Space, _) => self.complete_loads::<Space, Lanes<T>>(g, acc, ang_acc, &water),
         };
         self.work.tail_force = tail;
         let power_fluid = self.fluid_power(fluid, &water, tail, nose_force);
@@ -726,10 +734,11 @@ impl<T: Real> Dynamics<T> {
     /// right-hand side leaves the sweep to them.
     pub fn internal_loads(&mut self) -> T {
         if !Self::NET_LOADS_IN_EVALUATION {
-            match self.work.forms {
-                Forms::InPlane => self.net_loads::<InPlane, Lanes<T>>(Self::grouped),
-                Forms::NearPlane => self.net_loads::<NearPlane, T>(Self::one_by_one),
-                Forms::Space => self.net_loads::<Space, Lanes<T>>(Self::grouped),
+            match (self.work.forms, self.work.paired) {
+                (Forms::InPlane, true) => self.net_loads::<InPlane, Lanes<T>>(Self::grouped),
+                (Forms::InPlane, false) => self.net_loads::<InPlane, T>(Self::one_by_one),
+                (Forms::NearPlane, _) => self.net_loads::<NearPlane, T>(Self::one_by_one),
+                (Forms::Space, _) => self.net_loads::<Space, Lanes<T>>(Self::grouped),
             }
         }
         let w = &mut self.work;
@@ -822,8 +831,21 @@ impl<T: Real> Dynamics<T> {
         self.finish_system::<P>(sums, nose, tail)
     }
 
-    /// The loops' storage for the in-plane and general forms: the cells in groups
-    /// ([`Real::Lanes`]).
+    /// Whether an evaluation in `forms` keeps its cells in pairs ([`Real::Lanes`]): in
+    /// space always; in the plane over f64 but not over dual numbers, whose in-plane
+    /// arithmetic is too little to pay for gathering two cells' values and first-order
+    /// parts into lanes (measured through the C API: a seed on an input 10.2 us one
+    /// cell at a time, 11.3 us in pairs); near the plane never, since its out-of-plane
+    /// kind holds one cell's first-order part.
+    fn pairs_for(forms: Forms) -> bool {
+        match forms {
+            Forms::Space => true,
+            Forms::InPlane => !T::HAS_FIRST_ORDER,
+            Forms::NearPlane => false,
+        }
+    }
+
+    /// The loops' storage for the cells in pairs ([`Real::Lanes`]).
     fn grouped(&mut self) -> Storage<'_, T, Lanes<T>> {
         let w = &mut self.work;
         Storage {
@@ -837,7 +859,7 @@ impl<T: Real> Dynamics<T> {
         }
     }
 
-    /// The loops' storage for the near-plane forms: the cells one at a time.
+    /// The loops' storage for the cells one at a time.
     fn one_by_one(&mut self) -> Storage<'_, T, T> {
         let w = &mut self.work;
         Storage {
@@ -1013,10 +1035,11 @@ impl<T: Real> Dynamics<T> {
     /// KE = (1/2) integral (mu |r'|^2 + w . R J R^T w), J, from the last kinematics.
     pub fn kinetic_energy(&self) -> T {
         let (g, near) = (self.grouped_cells(), self.cells_one_by_one());
-        let e = match self.work.forms {
-            Forms::InPlane => kinetic_energy_of::<T, _, InPlane>(&g),
-            Forms::NearPlane => kinetic_energy_of::<T, _, NearPlane>(&near),
-            Forms::Space => kinetic_energy_of::<T, _, Space>(&g),
+        let e = match (self.work.forms, self.work.paired) {
+            (Forms::InPlane, true) => kinetic_energy_of::<T, _, InPlane>(&g),
+            (Forms::InPlane, false) => kinetic_energy_of::<T, _, InPlane>(&near),
+            (Forms::NearPlane, _) => kinetic_energy_of::<T, _, NearPlane>(&near),
+            (Forms::Space, _) => kinetic_energy_of::<T, _, Space>(&g),
         };
         e * (0.5 * self.geom.h)
     }
@@ -1025,9 +1048,10 @@ impl<T: Real> Dynamics<T> {
     /// world origin, integral [r x (mu r' + p) + R J R^T w + I_a w1 t1] dX
     /// (docs/model.md §3-D 9.3), world frame, from the last kinematics.
     pub fn impulse(&self, head: &HeadState<T>) -> (Vec3<T>, Vec3<T>) {
-        let (p, l) = match self.work.forms {
-            Forms::NearPlane => impulse_of(&self.cells_one_by_one()),
-            _ => impulse_of(&self.grouped_cells()),
+        let (p, l) = if self.work.paired {
+            impulse_of(&self.grouped_cells())
+        } else {
+            impulse_of(&self.cells_one_by_one())
         };
         let h = self.geom.h;
         let (p, l) = (head.to_world(p * h), head.to_world(l * h));
@@ -1036,14 +1060,15 @@ impl<T: Real> Dynamics<T> {
 
     /// Centre of mass relative to r0, world frame, m, from the last kinematics.
     pub fn centre_of_mass_offset(&self, head: &HeadState<T>) -> Vec3<T> {
-        let s = match self.work.forms {
-            Forms::NearPlane => mass_moment_of(&self.cells_one_by_one()),
-            _ => mass_moment_of(&self.grouped_cells()),
+        let s = if self.work.paired {
+            mass_moment_of(&self.grouped_cells())
+        } else {
+            mass_moment_of(&self.cells_one_by_one())
         };
         head.to_world(s * (self.geom.h / self.geom.mass))
     }
 
-    /// The cells in groups, as the in-plane and general forms keep them.
+    /// The cells in pairs.
     fn grouped_cells(&self) -> Cells<'_, Lanes<T>> {
         Cells {
             kinematics: &self.work.cells,
@@ -1052,7 +1077,7 @@ impl<T: Real> Dynamics<T> {
         }
     }
 
-    /// The cells one at a time, as the near-plane forms keep them.
+    /// The cells one at a time.
     fn cells_one_by_one(&self) -> Cells<'_, T> {
         Cells {
             kinematics: &self.work.near_cells,

@@ -176,10 +176,6 @@ mod tests {
     type Evaluated = (State<Dual64>, Evaluation<Dual64>, Vec<Vec3<Dual64>>);
 
     /// Two dual evaluations equal as numbers, values and first-order parts.
-    fn assert_same_parts(name: &str, a: &Evaluated, b: &Evaluated) {
-        compare_parts(name, a, b, assert_same);
-    }
-
     /// Both parts of two dual evaluations compared by `same`.
     fn compare_parts(name: &str, a: &Evaluated, b: &Evaluated, same: fn(&str, &[f64], &[f64])) {
         for part in [|d: Dual64| d.re, |d: Dual64| d.eps] {
@@ -260,9 +256,11 @@ mod tests {
     /// in-plane head states, the phase, the in-plane current's filters and one
     /// input); a seed out of the plane takes the general forms. The orientation is
     /// seeded on the quaternion's two non-zero components, (w, z) upright and (x, y)
-    /// upside down: turns about the vertical, and the norm.
+    /// upside down: turns about the vertical, and the norm. To round-off: dual numbers
+    /// take their cells one at a time in the plane and in pairs in space
+    /// (`Dynamics::pairs_for`), so the sums over the cells associate otherwise.
     #[test]
-    fn dual_numbers_in_the_plane_take_the_in_plane_forms_to_the_bit() {
+    fn dual_numbers_in_the_plane_take_the_in_plane_forms_to_round_off() {
         let in_plane_seed = [
             state::POSITION,
             state::POSITION + 1,
@@ -290,7 +288,7 @@ mod tests {
             let yd = seeded(false);
             let in_plane = evaluate(&mut dynamics, true, &yd, &ud);
             let general = evaluate(&mut dynamics, false, &yd, &ud);
-            assert_same_parts(name, &in_plane, &general);
+            compare_parts(name, &in_plane, &general, assert_close);
             dynamics.in_plane_forms = true;
             let mut dy = [Dual64::from(0.0); state::LEN];
             dynamics.evaluate(&seeded(true), &ud, &mut dy);

@@ -107,16 +107,17 @@ fn node_kinematics<T: Scalar<O<T, P>, I<T, P>>, P: Plane<T>>(
 }
 
 /// Head-frame kinematics of every node and segment; `current` is U_c in head
-/// components. The segments' go into `cells.0` in groups ([`Real::Lanes`]), the last
-/// group padded with the last segment again, or for the near-plane forms into
-/// `cells.1` one at a time (their out-of-plane kind holds one cell's first-order part). [`Forms::InPlane`]: the shape is planar
+/// components. With `paired`, the segments' go into `cells.0` in pairs
+/// ([`Real::Lanes`]), the last pair padded with the last segment again; otherwise into
+/// `cells.1` one at a time (the near-plane forms always, whose out-of-plane kind holds
+/// one cell's first-order part). [`Forms::InPlane`]: the shape is planar
 /// ([`Shape::is_planar`]) and the head moves in that plane (v0 and the current with no
 /// third head-frame component, w0 along e3), so that every node and segment stays in
 /// the plane and every spin lies along e3: the same formulas with those components
 /// known to be zero; [`Forms::NearPlane`]: so are their values, their first-order
 /// parts are not.
 pub fn body_kinematics<T: Real>(
-    forms: Forms,
+    (forms, paired): (Forms, bool),
     head: &HeadState<T>,
     shape: &Shape<T>,
     current: Vec3<T>,
@@ -124,14 +125,19 @@ pub fn body_kinematics<T: Real>(
     nodes: &mut [PointKinematics<T>],
 ) {
     type L<T> = <T as Real>::Lanes;
-    match forms {
-        Forms::InPlane => {
+    match (forms, paired) {
+        (Forms::InPlane, true) => {
             body_kinematics_in::<T, L<T>, InPlane>(head, shape, current, cells, nodes)
         }
-        Forms::NearPlane => {
+        (Forms::InPlane, false) => {
+            body_kinematics_in::<T, T, InPlane>(head, shape, current, near_cells, nodes)
+        }
+        (Forms::NearPlane, _) => {
             body_kinematics_in::<T, T, NearPlane>(head, shape, current, near_cells, nodes)
         }
-        Forms::Space => body_kinematics_in::<T, L<T>, Space>(head, shape, current, cells, nodes),
+        (Forms::Space, _) => {
+            body_kinematics_in::<T, L<T>, Space>(head, shape, current, cells, nodes)
+        }
     }
 }
 
