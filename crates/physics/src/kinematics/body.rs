@@ -184,7 +184,10 @@ fn body_kinematics_in<T, L, P: Plane<T> + Plane<L>>(
     for (group, cell) in cells.iter_mut().enumerate() {
         // The last group's padding repeats the last segment, whose loads its
         // sections (all zero) cancel.
-        let index = |l: usize| (group * L::LANES + l).min(n - 1);
+        let index = |l: usize| {
+            let i = group * L::LANES + l;
+            if L::LANES == 1 { i } else { i.min(n - 1) }
+        };
         let column = |c: usize| gather_vec::<T, L>(|l| frames[index(l)].c[c]);
         let ends = |f: fn(&PointKinematics<T>) -> Vec3<T>| {
             let a = gather_vec::<T, L>(|l| f(&nodes[index(l)]));
