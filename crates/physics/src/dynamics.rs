@@ -32,10 +32,8 @@ pub use super::layout::state;
 
 pub type State<T = f64> = [T; state::LEN];
 
-/// The cells' values of the loops over the loads, in groups ([`Real::Lanes`]).
+/// The cells' values of the loops over the loads, in pairs ([`Real::Lanes`]).
 type Lanes<T> = <T as Real>::Lanes;
-/// A cell constant of those loops.
-type Coef<T> = <Lanes<T> as Real>::Coef;
 
 /// Everything one evaluation yields besides the state derivative.
 #[derive(Clone, Copy, Debug)]
@@ -79,18 +77,12 @@ impl<T: Real> Default for Evaluation<T> {
 #[derive(Clone, Debug)]
 pub struct Workspace<T: Real = f64> {
     pub shape: Shape<T>,
-    /// The segments' kinematics in the groups of the loops over the loads
-    /// ([`Real::Lanes`]); [`Self::cell`] reads one segment's.
-    pub cells: Vec<CellKinematics<Lanes<T>>>,
+    /// The segments in pairs ([`Real::Lanes`]); [`Self::cell`] reads one segment's.
+    paired: Layout<Lanes<T>>,
     /// The same one segment at a time, for the dual numbers' evaluations that do not
-    /// keep them in pairs ([`Dynamics::pairs_for`]).
-    near_cells: Vec<CellKinematics<T>>,
+    /// keep them in pairs ([`Dynamics::pairs_for`]; empty over f64).
+    single: Layout<T>,
     pub nodes: Vec<PointKinematics<T>>,
-    /// Each group of segments' loads ([`Real::Lanes`]), from the assembly to the net
-    /// loads.
-    loads: Vec<CellLoads<Lanes<T>>>,
-    /// The same one segment at a time, with `near_cells`.
-    near_loads: Vec<CellLoads<T>>,
     /// mu r'' - f and d(R J R^T w)/dt - c per cell, N/m and N m/m, of the evaluation
     /// that [`Dynamics::internal_loads`] last swept.
     net_load: Vec<Vec3<T>>,
@@ -105,9 +97,9 @@ pub struct Workspace<T: Real = f64> {
     /// (m/s), from which the sweep takes the net loads.
     accelerations: (Vec3<T>, Vec3<T>),
     current: Vec3<T>,
-    /// Whether this evaluation keeps its cells in pairs (`cells`, `loads`) or one at a
-    /// time (`near_cells`, `near_loads`): [`Dynamics::pairs_for`].
-    paired: bool,
+    /// Whether this evaluation keeps its segments in pairs (`paired`) or one at a time
+    /// (`single`): [`Dynamics::pairs_for`].
+    in_pairs: bool,
     /// The kinds of the kinematics above: of a body that stays in its plane
     /// (`in_plane`: every w along e3), of the tangent of such a body out of it
     /// ([`NearPlane`]: every value out of the plane is zero), or general.
@@ -118,22 +110,22 @@ impl<T: Real> Workspace<T> {
     /// Segment i's kinematics.
     pub fn cell(&self, i: usize) -> CellKinematics<T> {
         let lanes = <Lanes<T>>::LANES;
-        if self.paired {
-            self.cells[i / lanes].lane(i % lanes)
+        if self.in_pairs {
+            self.paired.kinematics[i / lanes].lane(i % lanes)
         } else {
-            self.near_cells[i]
+            self.single.kinematics[i]
         }
     }
 
-    pub fn with_cells(n: usize) -> Self {
-        let z = Vec3::zero();
+    /// For the segments of constants `sections`.
+    fn new(sections: &[Section<f64>]) -> Self {
+        let (z, n) = (Vec3::zero(), sections.len());
+        let one_at_a_time = if T::HAS_FIRST_ORDER { sections } else { &[] };
         Workspace {
             shape: Shape::with_cells(n),
-            cells: vec![CellKinematics::default(); n.div_ceil(<Lanes<T>>::LANES)],
-            near_cells: vec![CellKinematics::default(); if T::HAS_FIRST_ORDER { n } else { 0 }],
+            paired: Layout::new::<T>(sections),
+            single: Layout::new::<T>(one_at_a_time),
             nodes: vec![PointKinematics::default(); n + 1],
-            loads: vec![CellLoads::default(); n.div_ceil(<Lanes<T>>::LANES)],
-            near_loads: vec![CellLoads::default(); if T::HAS_FIRST_ORDER { n } else { 0 }],
             net_load: vec![z; n],
             spin_load: vec![z; n],
             internal_force: vec![z; n + 1],
@@ -141,8 +133,58 @@ impl<T: Real> Workspace<T> {
             tail_force: z,
             accelerations: (z, z),
             current: z,
-            paired: true,
+            in_pairs: true,
             forms: Forms::Space,
+        }
+    }
+}
+
+/// The segments' kinematics, loads and constants in groups of `L::LANES`
+/// ([`Group`]): in pairs for [`Real::Lanes`], one at a time for a scalar.
+#[derive(Clone, Debug)]
+struct Layout<L: Real> {
+    kinematics: Vec<CellKinematics<L>>,
+    /// From the assembly to the net loads.
+    loads: Vec<CellLoads<L>>,
+    sections: Vec<Section<L::Coef>>,
+}
+
+impl<L: Real> Layout<L> {
+    fn new<T: Real>(cells: &[Section<f64>]) -> Self
+    where
+        L: Group<T>,
+    {
+        let sections = Section::grouped::<T, L>(cells);
+        Layout {
+            kinematics: vec![CellKinematics::default(); sections.len()],
+            loads: vec![CellLoads::default(); sections.len()],
+            sections,
+        }
+    }
+
+    /// What the loops read.
+    fn cells<'a>(&'a self, friction: &'a Friction) -> Cells<'a, L> {
+        Cells {
+            kinematics: &self.kinematics,
+            sections: &self.sections,
+            friction,
+        }
+    }
+
+    /// What the loops read and write, with the net loads `net`.
+    fn storage<'a, T: Real>(
+        &'a mut self,
+        friction: &'a Friction,
+        net: NetLoads<'a, T>,
+    ) -> Storage<'a, T, L> {
+        Storage {
+            cells: Cells {
+                kinematics: &self.kinematics,
+                sections: &self.sections,
+                friction,
+            },
+            loads: &mut self.loads,
+            net,
         }
     }
 }
@@ -251,11 +293,6 @@ pub struct Dynamics<T: Real = f64> {
     pub resistance: Resistance,
     /// The friction law resolved over the cells (fixed parameters only).
     friction: Friction,
-    /// The constants of every segment, from `geom`, in the groups of the loops
-    /// over the loads.
-    sections: Vec<Section<Coef<T>>>,
-    /// The same one segment at a time, with `Workspace::near_cells`.
-    near_sections: Vec<Section<T::Coef>>,
     pub law: GaitLaw,
     pub time_constant: f64,
     /// g, m/s^2.
@@ -516,10 +553,8 @@ impl<T: Real> Dynamics<T> {
         Dynamics {
             neutral: sections.iter().all(|c| c.displaced - c.mu == 0.0),
             in_plane_forms: true,
-            work: Workspace::with_cells(geom.cells),
+            work: Workspace::new(&sections),
             friction: Friction::new(&resistance, &geom),
-            sections: Section::grouped::<T, T::Lanes>(&sections),
-            near_sections: Section::grouped::<T, T>(&sections),
             resistance,
             law: params.gait.law,
             time_constant: params.gait.time_constant,
@@ -595,13 +630,13 @@ impl<T: Real> Dynamics<T> {
         let water = Self::water(&head, y);
         let forms = self.forms_for(head.v0_head, head.w0_head, &water);
         let w = &mut self.work;
-        (w.forms, w.paired) = (forms, Self::pairs_for(forms));
+        (w.forms, w.in_pairs) = (forms, Self::pairs_for(forms));
         body_kinematics(
-            (forms, w.paired),
+            (forms, w.in_pairs),
             &head,
             &w.shape,
             water.current,
-            (&mut w.cells, &mut w.near_cells),
+            (&mut w.paired.kinematics, &mut w.single.kinematics),
             &mut w.nodes,
         );
         head
@@ -662,7 +697,7 @@ impl<T: Real> Dynamics<T> {
         let forms = self.work.forms;
         let tail = self.tail_load(&water);
         let nose = self.nose(&head, &water);
-        let system = match (forms, self.work.paired) {
+        let system = match (forms, self.work.in_pairs) {
             (Forms::InPlane, true) => self.assemble_in_plane(&water, &nose, tail),
             (Forms::InPlane, false) => {
                 self.assemble::<InPlane, T>(Self::one_by_one, &water, &nose, tail)
@@ -678,7 +713,7 @@ impl<T: Real> Dynamics<T> {
         let (acc, ang_acc) = (Vec3::new(q[0], q[1], q[2]), Vec3::new(q[3], q[4], q[5]));
         let nose_force = self.nose_force(&nose, acc);
         let (g, one) = (Self::grouped, Self::one_by_one);
-        let [fluid, gravity, kinetic] = match (forms, self.work.paired) {
+        let [fluid, gravity, kinetic] = match (forms, self.work.in_pairs) {
             (Forms::InPlane, true) => self.complete_loads_in_plane(acc, ang_acc, &water),
             (Forms::InPlane, false) => self.complete_loads::<InPlane, T>(one, acc, ang_acc, &water),
             (Forms::NearPlane, _) => self.complete_loads::<NearPlane, T>(one, acc, ang_acc, &water),
@@ -734,7 +769,7 @@ impl<T: Real> Dynamics<T> {
     /// right-hand side leaves the sweep to them.
     pub fn internal_loads(&mut self) -> T {
         if !Self::NET_LOADS_IN_EVALUATION {
-            match (self.work.forms, self.work.paired) {
+            match (self.work.forms, self.work.in_pairs) {
                 (Forms::InPlane, true) => self.net_loads::<InPlane, Lanes<T>>(Self::grouped),
                 (Forms::InPlane, false) => self.net_loads::<InPlane, T>(Self::one_by_one),
                 (Forms::NearPlane, _) => self.net_loads::<NearPlane, T>(Self::one_by_one),
@@ -848,29 +883,15 @@ impl<T: Real> Dynamics<T> {
     /// The loops' storage for the cells in pairs ([`Real::Lanes`]).
     fn grouped(&mut self) -> Storage<'_, T, Lanes<T>> {
         let w = &mut self.work;
-        Storage {
-            cells: Cells {
-                kinematics: &w.cells,
-                sections: &self.sections,
-                friction: &self.friction,
-            },
-            loads: &mut w.loads,
-            net: (&mut w.net_load, &mut w.spin_load),
-        }
+        w.paired
+            .storage(&self.friction, (&mut w.net_load, &mut w.spin_load))
     }
 
     /// The loops' storage for the cells one at a time.
     fn one_by_one(&mut self) -> Storage<'_, T, T> {
         let w = &mut self.work;
-        Storage {
-            cells: Cells {
-                kinematics: &w.near_cells,
-                sections: &self.near_sections,
-                friction: &self.friction,
-            },
-            loads: &mut w.near_loads,
-            net: (&mut w.net_load, &mut w.spin_load),
-        }
+        w.single
+            .storage(&self.friction, (&mut w.net_load, &mut w.spin_load))
     }
 
     /// [`Self::assemble`] in the plane, out of line: inlined into
@@ -1035,7 +1056,7 @@ impl<T: Real> Dynamics<T> {
     /// KE = (1/2) integral (mu |r'|^2 + w . R J R^T w), J, from the last kinematics.
     pub fn kinetic_energy(&self) -> T {
         let (g, near) = (self.grouped_cells(), self.cells_one_by_one());
-        let e = match (self.work.forms, self.work.paired) {
+        let e = match (self.work.forms, self.work.in_pairs) {
             (Forms::InPlane, true) => kinetic_energy_of::<T, _, InPlane>(&g),
             (Forms::InPlane, false) => kinetic_energy_of::<T, _, InPlane>(&near),
             (Forms::NearPlane, _) => kinetic_energy_of::<T, _, NearPlane>(&near),
@@ -1048,7 +1069,7 @@ impl<T: Real> Dynamics<T> {
     /// world origin, integral [r x (mu r' + p) + R J R^T w + I_a w1 t1] dX
     /// (docs/model.md §3-D 9.3), world frame, from the last kinematics.
     pub fn impulse(&self, head: &HeadState<T>) -> (Vec3<T>, Vec3<T>) {
-        let (p, l) = if self.work.paired {
+        let (p, l) = if self.work.in_pairs {
             impulse_of(&self.grouped_cells())
         } else {
             impulse_of(&self.cells_one_by_one())
@@ -1060,7 +1081,7 @@ impl<T: Real> Dynamics<T> {
 
     /// Centre of mass relative to r0, world frame, m, from the last kinematics.
     pub fn centre_of_mass_offset(&self, head: &HeadState<T>) -> Vec3<T> {
-        let s = if self.work.paired {
+        let s = if self.work.in_pairs {
             mass_moment_of(&self.grouped_cells())
         } else {
             mass_moment_of(&self.cells_one_by_one())
@@ -1070,20 +1091,12 @@ impl<T: Real> Dynamics<T> {
 
     /// The cells in pairs.
     fn grouped_cells(&self) -> Cells<'_, Lanes<T>> {
-        Cells {
-            kinematics: &self.work.cells,
-            sections: &self.sections,
-            friction: &self.friction,
-        }
+        self.work.paired.cells(&self.friction)
     }
 
     /// The cells one at a time.
     fn cells_one_by_one(&self) -> Cells<'_, T> {
-        Cells {
-            kinematics: &self.work.near_cells,
-            sections: &self.near_sections,
-            friction: &self.friction,
-        }
+        self.work.single.cells(&self.friction)
     }
 }
 

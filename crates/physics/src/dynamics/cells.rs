@@ -318,11 +318,7 @@ mod tests {
                 sections: &Section::grouped::<f64, f64>(&sections),
                 friction: &dynamics.friction,
             };
-            let pairs = Cells {
-                kinematics: &dynamics.work.cells,
-                sections: &dynamics.sections,
-                friction: &dynamics.friction,
-            };
+            let pairs = dynamics.work.paired.cells(&dynamics.friction);
             let mut loads_alone = vec![CellLoads::<f64>::default(); cells];
             let mut loads_pairs = vec![CellLoads::<Lanes>::default(); cells.div_ceil(2)];
             let s1 =
