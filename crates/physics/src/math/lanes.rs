@@ -637,8 +637,31 @@ mod tests {
 
     #[test]
     fn each_dual_lane_is_rounded_as_num_dual() {
-        let (a, b) = (Dual64::new(0.1, -2.3), Dual64::new(-3.7e-5, 0.7));
-        let (c, d) = (Dual64::new(7.3, 1.0 / 3.0), Dual64::new(1.0 / 3.0, -5.1));
+        // Many numbers of every sign and size, so that an operation rounded in
+        // another order shows in some lane.
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut number = move || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            let unit = (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            unit * libm::exp(8.0 * unit)
+        };
+        for _ in 0..2000 {
+            let mut dual = || Dual64::new(number(), number());
+            let (a, b, c, d) = (dual(), dual(), dual(), dual());
+            check_dual_lanes(a, b, c, d);
+        }
+        let (a, b) = (Dual64::new(0.1, -2.3), Dual64::new(-0.0, 0.7));
+        check_dual_lanes(
+            a,
+            b,
+            Dual64::new(7.3, 1.0 / 3.0),
+            Dual64::new(1.0 / 3.0, -5.1),
+        );
+    }
+
+    /// Each operation on the pairs (a, b) and (c, d) against num-dual's on (a, c) and
+    /// (b, d), bit for bit.
+    fn check_dual_lanes(a: Dual64, b: Dual64, c: Dual64, d: Dual64) {
         let pair = |p: Dual64, q: Dual64| <DualLanes as Group<Dual64>>::gather(|l| [p, q][l]);
         let (x, y) = (pair(a, b), pair(c, d));
         let bits = |v: DualLanes| {
@@ -649,21 +672,23 @@ mod tests {
                 })
                 .collect::<Vec<_>>()
         };
-        let scalar = |f: fn(Dual64, Dual64) -> Dual64| {
+        let scalar = |f: &dyn Fn(Dual64, Dual64) -> Dual64| {
             [f(a, c), f(b, d)]
                 .map(|d| (d.re.to_bits(), d.eps.to_bits()))
                 .to_vec()
         };
-        assert_eq!(bits(x + y), scalar(|p, q| p + q));
-        assert_eq!(bits(x - y), scalar(|p, q| p - q));
-        assert_eq!(bits(x * y), scalar(|p, q| p * q));
-        assert_eq!(bits(x / y), scalar(|p, q| p / q));
-        assert_eq!(bits(x * 0.3 + 1.5), scalar(|p, _| p * 0.3 + 1.5));
-        let k = <Lanes as Group<f64>>::gather(|l| [2.5, -0.75][l]);
-        let by_cell = [a * 2.5 - 4.0, b * -0.75 - 4.0].map(|d| (d.re.to_bits(), d.eps.to_bits()));
+        assert_eq!(bits(x + y), scalar(&|p, q| p + q));
+        assert_eq!(bits(x - y), scalar(&|p, q| p - q));
+        assert_eq!(bits(x * y), scalar(&|p, q| p * q));
+        assert_eq!(bits(x / y), scalar(&|p, q| p / q));
+        assert_eq!(bits(-x * 0.3 + 1.5), scalar(&|p, _| -p * 0.3 + 1.5));
+        assert_eq!(bits(x / 0.7 - 2.0), scalar(&|p, _| p / 0.7 - 2.0));
+        let (k0, k1) = (c.re, d.re);
+        let k = <Lanes as Group<f64>>::gather(|l| [k0, k1][l]);
+        let by_cell = [a * k0 - 4.0, b * k1 - 4.0].map(|d| (d.re.to_bits(), d.eps.to_bits()));
         assert_eq!(bits(x * k - 4.0), by_cell.to_vec());
-        assert_eq!(bits((x * x).sqrt()), scalar(|p, _| Real::sqrt(p * p)));
-        assert_eq!(bits(x.abs()), scalar(|p, _| Real::abs(p)));
+        assert_eq!(bits((x * x).sqrt()), scalar(&|p, _| Real::sqrt(p * p)));
+        assert_eq!(bits(x.abs()), scalar(&|p, _| Real::abs(p)));
         assert_eq!(Group::<Dual64>::total(x), a + b);
     }
 }
