@@ -133,6 +133,44 @@ impl Group<f64> for Lanes {
     }
 }
 
+/// The products and sums of a lane type with the known [`Zero`] and [`One`], which fold
+/// away as they do for a scalar.
+macro_rules! known_kinds {
+    ($t:ty) => {
+        impl Add<Zero> for $t {
+            type Output = $t;
+            #[inline]
+            fn add(self, _: Zero) -> $t {
+                self
+            }
+        }
+
+        impl Sub<Zero> for $t {
+            type Output = $t;
+            #[inline]
+            fn sub(self, _: Zero) -> $t {
+                self
+            }
+        }
+
+        impl Mul<Zero> for $t {
+            type Output = Zero;
+            #[inline]
+            fn mul(self, _: Zero) -> Zero {
+                Zero
+            }
+        }
+
+        impl Mul<One> for $t {
+            type Output = $t;
+            #[inline]
+            fn mul(self, _: One) -> $t {
+                self
+            }
+        }
+    };
+}
+
 macro_rules! lane_op {
     ($trait:ident, $method:ident, $op:tt) => {
         impl $trait for Lanes {
@@ -166,37 +204,7 @@ impl Neg for Lanes {
     }
 }
 
-impl Add<Zero> for Lanes {
-    type Output = Lanes;
-    #[inline]
-    fn add(self, _: Zero) -> Lanes {
-        self
-    }
-}
-
-impl Sub<Zero> for Lanes {
-    type Output = Lanes;
-    #[inline]
-    fn sub(self, _: Zero) -> Lanes {
-        self
-    }
-}
-
-impl Mul<Zero> for Lanes {
-    type Output = Zero;
-    #[inline]
-    fn mul(self, _: Zero) -> Zero {
-        Zero
-    }
-}
-
-impl Mul<One> for Lanes {
-    type Output = Lanes;
-    #[inline]
-    fn mul(self, _: One) -> Lanes {
-        self
-    }
-}
+known_kinds!(Lanes);
 
 /// Lanes have no first-order part, as f64 has none: a near-plane evaluation is
 /// never chosen over them ([`Real::HAS_FIRST_ORDER`]); these complete their kinds
@@ -459,37 +467,7 @@ macro_rules! dual_lanes_by_constant {
 dual_lanes_by_constant!(f64, f64x2::splat);
 dual_lanes_by_constant!(Lanes, |k: Lanes| k.0);
 
-impl Add<Zero> for DualLanes {
-    type Output = DualLanes;
-    #[inline]
-    fn add(self, _: Zero) -> DualLanes {
-        self
-    }
-}
-
-impl Sub<Zero> for DualLanes {
-    type Output = DualLanes;
-    #[inline]
-    fn sub(self, _: Zero) -> DualLanes {
-        self
-    }
-}
-
-impl Mul<Zero> for DualLanes {
-    type Output = Zero;
-    #[inline]
-    fn mul(self, _: Zero) -> Zero {
-        Zero
-    }
-}
-
-impl Mul<One> for DualLanes {
-    type Output = DualLanes;
-    #[inline]
-    fn mul(self, _: One) -> DualLanes {
-        self
-    }
-}
+known_kinds!(DualLanes);
 
 /// The near-plane forms take their cells one at a time (an [`Eps`] holds one cell's
 /// first-order part), so dual lanes never meet it; these complete their kinds as
